@@ -1,0 +1,1 @@
+"""The PyBullet demonstrator: the simulated cell, the avatars, simulated perception and the CLI."""

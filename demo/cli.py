@@ -1,0 +1,57 @@
+"""`phri-demo`: the project's command-line tool.
+
+Each subcommand lives in its own module ``demo.commands.<name>`` exposing
+``add_arguments(parser)`` and ``run(args) -> int``; modules are imported only when their
+command runs, so `phri-demo table` never pays for PyBullet.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+SUBCOMMANDS = {
+    "compare": "Run both scenarios with the safety stop on and off (the default command).",
+    "run": "Run one scenario in one case.",
+    "gui": "Interactive PyBullet GUI (needs a display).",
+    "table": "Reproduce the paper's Tables I and II and McNemar's tests from the real data.",
+    "train": "Train a classifier on a dataset CSV and save the model file.",
+    "eval": "Train on one dataset and evaluate on another.",
+    "dataset": "Generate synthetic training data from randomized simulated episodes.",
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="phri-demo",
+        description="Intention and attention recognition for safe pHRI (Wong et al.): "
+        "demonstrations, training and evaluation. With no subcommand: "
+        "`phri-demo compare --out recordings/`.",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name, help_text in SUBCOMMANDS.items():
+        module = importlib.import_module(f"demo.commands.{name}")
+        sp = sub.add_parser(name, help=help_text, description=help_text)
+        module.add_arguments(sp)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if not argv:
+        argv = ["compare", "--out", "recordings/"]
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 2
+    module = importlib.import_module(f"demo.commands.{args.command}")
+    try:
+        return int(module.run(args) or 0)
+    except (ValueError, FileNotFoundError) as exc:  # user errors: one clear line, no traceback
+        print(f"phri-demo {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

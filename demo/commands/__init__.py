@@ -1,0 +1,1 @@
+"""One module per `phri-demo` subcommand; `add_arguments` must import nothing heavy."""

@@ -1,0 +1,10 @@
+"""`phri-demo eval` (not implemented yet)."""
+from __future__ import annotations
+
+
+def add_arguments(parser) -> None:
+    pass
+
+
+def run(args) -> int:
+    raise NotImplementedError("phri-demo eval is not implemented yet")
