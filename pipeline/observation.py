@@ -9,6 +9,10 @@ import numpy as np
 NAN3 = np.full(3, np.nan)
 NAN2 = np.full(2, np.nan)
 
+# Names of the two points of interest that are the user's own hands (their gaze angles are gated).
+LEFT_HAND_POI = "left_hand"
+RIGHT_HAND_POI = "right_hand"
+
 
 @dataclass(frozen=True)
 class Observation:

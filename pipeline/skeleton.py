@@ -45,3 +45,65 @@ class Skeleton:
     def detected(self, name: str) -> bool:
         i = KEYPOINT_INDEX[name]
         return bool(self.scores[i] > 0 and np.all(np.isfinite(self.points[i])))
+
+    @property
+    def n_detected(self) -> int:
+        return int(np.sum((self.scores > 0) & np.isfinite(self.points).all(axis=1)))
+
+    @property
+    def total_score(self) -> float:
+        return float(np.sum(self.scores[self.scores > 0]))
+
+
+# Limbs checked by the plausibility test: (name, keypoint a, keypoint b, min m, max m).
+# Nominal adult lengths (5th-95th percentile, between joint centres) widened for keypoint noise
+# and for keypoints that land on the body's surface rather than in the joint.
+ADULT_LIMBS = (
+    ("shoulder_width", "right_shoulder", "left_shoulder", 0.20, 0.60),
+    ("right_upper_arm", "right_shoulder", "right_elbow", 0.18, 0.50),
+    ("left_upper_arm", "left_shoulder", "left_elbow", 0.18, 0.50),
+    ("right_forearm", "right_elbow", "right_wrist", 0.15, 0.45),
+    ("left_forearm", "left_elbow", "left_wrist", 0.15, 0.45),
+    ("torso", "neck", "mid_hip", 0.30, 0.80),
+    ("hip_width", "right_hip", "left_hip", 0.10, 0.45),
+    ("right_thigh", "right_hip", "right_knee", 0.28, 0.65),
+    ("left_thigh", "left_hip", "left_knee", 0.28, 0.65),
+    ("right_shank", "right_knee", "right_ankle", 0.25, 0.60),
+    ("left_shank", "left_knee", "left_ankle", 0.25, 0.60),
+)
+
+
+@dataclass(frozen=True)
+class SkeletonCheck:
+    """The limb-length plausibility test (paper Sec. II-A.2).
+
+    A skeleton passes when at least ``min_measured_limbs`` limbs have both keypoints detected and
+    at least ``min_fraction_in_range`` of them are within their range. A fraction, not "all",
+    because one occluded wrist lifted onto the robot's surface (the paper's 0.64 m jump) must not
+    make the real user vanish; OpenPose's spurious small skeletons fail on nearly every limb.
+    """
+
+    limbs: tuple[tuple[str, str, str, float, float], ...] = ADULT_LIMBS
+    min_measured_limbs: int = 3
+    min_fraction_in_range: float = 0.7
+
+
+def limb_lengths(skeleton: Skeleton, check: SkeletonCheck | None = None) -> dict[str, float]:
+    """3D lengths (m) of the checked limbs whose two keypoints are detected."""
+    check = check or SkeletonCheck()
+    lengths = {}
+    for name, a, b, _, _ in check.limbs:
+        if skeleton.detected(a) and skeleton.detected(b):
+            lengths[name] = float(np.linalg.norm(skeleton.point(a) - skeleton.point(b)))
+    return lengths
+
+
+def is_plausible(skeleton: Skeleton, check: SkeletonCheck | None = None) -> bool:
+    """Whether the skeleton's limb lengths are those of an adult (see :class:`SkeletonCheck`)."""
+    check = check or SkeletonCheck()
+    ranges = {name: (lo, hi) for name, _, _, lo, hi in check.limbs}
+    lengths = limb_lengths(skeleton, check)
+    if len(lengths) < check.min_measured_limbs:
+        return False
+    in_range = sum(ranges[name][0] <= length <= ranges[name][1] for name, length in lengths.items())
+    return in_range >= check.min_fraction_in_range * len(lengths)

@@ -1,10 +1,68 @@
-"""`phri-demo train` (not implemented yet)."""
+"""`phri-demo train`: train a classifier on a dataset CSV and save it as a JSON model file.
+
+    phri-demo train --data CSV|default [--features SET] [--model knn11] [--scaling FILE] --out FILE
+
+``--data default`` is the robot's committed synthetic training data. The scaling constants
+saved with the model are those the data was made with: ``--scaling FILE``, else the
+``NAME.scaling.json`` beside ``NAME.csv``, else the default constants (with a note).
+"""
 from __future__ import annotations
+
+from pathlib import Path
+
+DEFAULT_TRAIN_CSV = Path(__file__).resolve().parents[1] / "data" / "default_train.csv"
+
+
+def resolve_training_csv(value: str) -> Path:
+    """A dataset path, or ``default`` for the committed synthetic training data."""
+    if value == "default":
+        if not DEFAULT_TRAIN_CSV.is_file():
+            raise FileNotFoundError(
+                f"the default synthetic training data {DEFAULT_TRAIN_CSV} is not there; generate it "
+                f"with `phri-demo dataset --out {DEFAULT_TRAIN_CSV}` or pass a CSV path"
+            )
+        return DEFAULT_TRAIN_CSV
+    path = Path(value)
+    if not path.is_file():
+        raise FileNotFoundError(f"dataset file not found: {path}")
+    return path
+
+
+def load_scaling(csv_path: Path, scaling_file: Path | None):
+    """(FeatureScaling, where it came from) for a dataset."""
+    from pipeline.datasets import scaling_path
+    from pipeline.scaling import FeatureScaling
+
+    if scaling_file is not None:
+        return FeatureScaling.load(scaling_file), f"file {scaling_file.name}"
+    beside = scaling_path(csv_path)
+    if beside.is_file():
+        return FeatureScaling.load(beside), f"file {beside.name}"
+    return FeatureScaling(), "default constants (not recorded with the data)"
 
 
 def add_arguments(parser) -> None:
-    pass
+    parser.add_argument("--data", required=True, help="training CSV in the paper's layout, or 'default'")
+    parser.add_argument("--features", default="all",
+                        help="feature set, e.g. TS+HP+GA+GS (TS, HP, HS, GA, GS; default: all five)")
+    parser.add_argument("--model", default="knn11", choices=("svm", "nn", "knn11", "knn51"))
+    parser.add_argument("--scaling", type=Path, default=None,
+                        help="JSON file with the data's scaling constants (default: NAME.scaling.json beside the CSV)")
+    parser.add_argument("--out", type=Path, required=True, help="model file to write (JSON)")
 
 
 def run(args) -> int:
-    raise NotImplementedError("phri-demo train is not implemented yet")
+    from pipeline.datasets import read_dataset, sha256_file
+    from pipeline.model_io import save_model, train_model
+
+    path = resolve_training_csv(args.data)
+    dataset = read_dataset(path)
+    scaling, scaling_source = load_scaling(path, args.scaling)
+    model = train_model(dataset, args.model, args.features, scaling, scaling_source,
+                        data_name=path.name, data_sha256=sha256_file(path))
+    save_model(model, args.out)
+    print(f"trained {args.model} on {path.name}: {len(dataset)} frames ({int(dataset.y.sum())} intentional), "
+          f"features {model.feature_set.name} (columns {', '.join(model.feature_set.columns)})")
+    print(f"scaling from {scaling_source}: {scaling.to_dict()}")
+    print(f"wrote {args.out}")
+    return 0

@@ -1,0 +1,294 @@
+"""Per-frame features of the paper (Sec. II-C; METHOD.md "Features").
+
+For hand h in {L, R}, sensor j and point of interest i (all scaled to [0, 1], 1 = "as far as it
+gets", values beyond the training maxima clipped to 1):
+
+- ``d_hj = ||p_h - p_j|| / d_max`` if sensor j is active, else 1 (gamma-gating; none in the
+  HP-only ablation, ``FeatureConfig.gating = False``);
+- ``alpha_i = angle(HG, Hp_i) / alpha_max`` in the image plane; the angle to the left hand is
+  computed only if some active sensor has ``d_Lj <= d_Rj``, to the right hand only if some has
+  ``d_Rj < d_Lj``, otherwise 1 (ties go to the left hand); other POIs are never gated;
+- speeds are backward differences over the real time between frames, divided by their maxima;
+- the reduced vector is ``[gamma', d', d_dot', alpha', alpha_dot']`` with ``gamma' = max_j
+  gamma_j``, ``d' = min_hj d_hj``, ``alpha' = min_i alpha_i`` and the speeds of d' and alpha'.
+
+Fail-safe: every value the reduced vector needs must be finite, or that feature is NaN and the
+frame is invalid (the runtime then counts it as unintentional). During a touch both hands must
+be detected (the hidden one might be the one touching), and the gaze and all ungated POIs must be
+known. Frames without touch need no hands (gating makes d' = 1). The frame after an invalid
+one has unknown speeds, so it is invalid too.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .feature_sets import REDUCED_TO_DATASET
+from .observation import LEFT_HAND_POI, RIGHT_HAND_POI, Observation
+from .scaling import FeatureScaling
+
+DEFAULT_POIS = (LEFT_HAND_POI, RIGHT_HAND_POI, "tool_tip", "screen", "workpiece")
+
+
+@dataclass(frozen=True)
+class FeatureConfig:
+    """What the extractor computes.
+
+    - ``poi_names``: the points of interest, in the order of the full vector; each frame's
+      ``Observation.poi_px`` must have them all (NaN when not visible).
+    - ``gating``: gamma-gating of the distances (False for the HP-only ablation: every sensor
+      counts, touched or not).
+    - ``touch_threshold``: a sensor reading at or above it is active.
+    - ``compute_full``: also build the full per-sensor vector (a little slower).
+    """
+
+    poi_names: tuple[str, ...] = DEFAULT_POIS
+    gating: bool = True
+    touch_threshold: float = 0.5
+    compute_full: bool = True
+
+    def __post_init__(self) -> None:
+        names = tuple(str(n) for n in self.poi_names)
+        if len(set(names)) != len(names):
+            raise ValueError(f"FeatureConfig.poi_names has duplicates: {names}")
+        object.__setattr__(self, "poi_names", names)
+
+
+@dataclass(frozen=True, slots=True)
+class FrameFeatures:
+    """The features of one frame.
+
+    ``reduced`` is ``[gamma', d', d_dot', alpha', alpha_dot']``; ``d_m`` and ``alpha_rad`` are the
+    unscaled d' and alpha' (m, rad; inf when the frame has no active sensor / only gated POIs),
+    what :meth:`FeatureScaling.fit_episodes` fits on; ``full`` is the per-sensor vector laid out
+    as :func:`full_feature_names` says (None when not computed).
+    """
+
+    t: float
+    reduced: np.ndarray
+    d_m: float
+    alpha_rad: float
+    full: np.ndarray | None = field(default=None, repr=False)
+
+    @property
+    def valid(self) -> bool:
+        return bool(np.isfinite(self.reduced).all())
+
+    @property
+    def dataset_row(self) -> np.ndarray:
+        """The reduced vector in the paper's CSV column order ``[TS, HP, GA, GS, HS]``."""
+        return self.reduced[REDUCED_TO_DATASET]
+
+    gamma = property(lambda self: float(self.reduced[0]))
+    d = property(lambda self: float(self.reduced[1]))
+    d_dot = property(lambda self: float(self.reduced[2]))
+    alpha = property(lambda self: float(self.reduced[3]))
+    alpha_dot = property(lambda self: float(self.reduced[4]))
+
+
+def full_feature_names(n_sensors: int, poi_names: tuple[str, ...] = DEFAULT_POIS) -> list[str]:
+    """Names of the full vector: gamma_j, d_Lj, d_Rj, d_dot_Lj, d_dot_Rj, alpha_i, alpha_dot_i."""
+    names = []
+    for prefix in ("gamma", "d_L", "d_R", "d_dot_L", "d_dot_R"):
+        names += [f"{prefix}[{j}]" for j in range(n_sensors)]
+    names += [f"alpha[{p}]" for p in poi_names]
+    names += [f"alpha_dot[{p}]" for p in poi_names]
+    return names
+
+
+# ---------------------------------------------------------------------------------------------
+# The equations, as pure functions.
+
+def hand_sensor_distances_m(hands: np.ndarray, sensors: np.ndarray) -> np.ndarray:
+    """(2, n) Euclidean distances (m) from the hands (2 x 3: left, right) to the sensors (n x 3)."""
+    diff = sensors[None, :, :] - hands[:, None, :]
+    return np.sqrt((diff * diff).sum(axis=2))
+
+
+def scale_to_unit(value, maximum: float):
+    """``value / maximum`` clipped at 1 (inf, the "none" marker, becomes 1; NaN stays NaN)."""
+    return np.minimum(np.asarray(value, dtype=float) / maximum, 1.0)
+
+
+def gated_distances(distances_m: np.ndarray, active: np.ndarray, d_max_m: float) -> np.ndarray:
+    """Eq. (1): scaled distances where the sensor is active, 1 where it is not."""
+    return np.where(active, scale_to_unit(distances_m, d_max_m), 1.0)
+
+
+def hand_gaze_gates(distances_m: np.ndarray, active: np.ndarray | None = None) -> tuple[bool, bool]:
+    """Eq. (3)'s conditions: (alpha_L computed, alpha_R computed).
+
+    Left if some active sensor has d_Lj <= d_Rj, right if some has d_Rj < d_Lj; both when each
+    hand is the closer one to at least one active sensor. ``active=None``: all columns are.
+    """
+    d_left, d_right = distances_m
+    left, right = d_left <= d_right, d_right < d_left
+    if active is not None:
+        left, right = left & active, right & active
+    return bool(left.any()), bool(right.any())
+
+
+def gaze_angle_rad(head_px, gaze_px, poi_px) -> float:
+    """Angle in [0, pi] between the gaze H->G and H->p_i (image plane, pixels).
+
+    NaN where undefined: a missing point, a zero-length gaze, or a POI on the head centroid.
+    """
+    hx, hy = float(head_px[0]), float(head_px[1])
+    return angle_between_2d(float(gaze_px[0]) - hx, float(gaze_px[1]) - hy,
+                            float(poi_px[0]) - hx, float(poi_px[1]) - hy)
+
+
+def angle_between_2d(ux: float, uy: float, vx: float, vy: float) -> float:
+    """Unsigned angle between two 2D vectors (rad); NaN if one is zero-length or not finite."""
+    if (ux == 0.0 and uy == 0.0) or (vx == 0.0 and vy == 0.0):
+        return math.nan
+    return math.atan2(abs(ux * vy - uy * vx), ux * vx + uy * vy)  # NaN in, NaN out
+
+
+def backward_speed(now, before, dt_s: float, value_max: float, speed_max: float):
+    """Eq. (2)/(4): ``|x(t) - x(t - dt)| / dt``, with x scaled by value_max, over speed_max, clipped."""
+    return np.minimum(np.abs(np.asarray(now) - before) * value_max / (dt_s * speed_max), 1.0)
+
+
+def reduced_from_raw(t_s, gamma, d_m, alpha_rad, scaling: FeatureScaling) -> np.ndarray:
+    """The reduced vectors (n x 5) of one episode from its raw per-frame values.
+
+    Gives exactly what :class:`FeatureExtractor` gives frame by frame, so that data can be
+    recorded raw and scaled once the constants are fitted.
+    """
+    t, g, d_raw, a_raw = (np.asarray(x, dtype=float).reshape(-1) for x in (t_s, gamma, d_m, alpha_rad))
+    if not (t.size == g.size == d_raw.size == a_raw.size):
+        raise ValueError("reduced_from_raw: t_s, gamma, d_m and alpha_rad must have the same length")
+    dt = np.diff(t)
+    if np.any(~(dt > 0)):
+        raise ValueError("reduced_from_raw: time stamps must increase")
+    d = scale_to_unit(d_raw, scaling.d_max_m)
+    a = scale_to_unit(a_raw, scaling.alpha_max_rad)
+    d_dot = np.zeros_like(d)
+    a_dot = np.zeros_like(a)
+    d_dot[1:] = backward_speed(d[1:], d[:-1], dt, scaling.d_max_m, scaling.d_dot_max_mps)
+    a_dot[1:] = backward_speed(a[1:], a[:-1], dt, scaling.alpha_max_rad, scaling.alpha_dot_max_radps)
+    return np.column_stack([g, d, d_dot, a, a_dot])
+
+
+def _unit(value: float) -> float:
+    """Scalar clip at 1 that keeps NaN (Python's min() would not)."""
+    return 1.0 if value >= 1.0 else value
+
+
+# ---------------------------------------------------------------------------------------------
+
+class FeatureExtractor:
+    """Stateful per-frame extractor: keeps the previous frame for the speeds.
+
+    ``update(observation)`` returns :class:`FrameFeatures`. The first frame (and the first after
+    :meth:`reset`) has zero speeds. Time stamps must increase.
+    """
+
+    def __init__(self, scaling: FeatureScaling | None = None, config: FeatureConfig | None = None):
+        self.scaling = scaling or FeatureScaling()
+        self.config = config or FeatureConfig()
+        names = self.config.poi_names
+        self._left_poi = names.index(LEFT_HAND_POI) if LEFT_HAND_POI in names else None
+        self._right_poi = names.index(RIGHT_HAND_POI) if RIGHT_HAND_POI in names else None
+        self.reset()
+
+    def reset(self) -> None:
+        self._prev_t: float | None = None
+        self._prev_d = self._prev_alpha = math.nan
+        self._prev_d_full = self._prev_alpha_full = None
+        self._n_sensors: int | None = None
+
+    def update(self, obs: Observation) -> FrameFeatures:
+        s, cfg = self.scaling, self.config
+        t = float(obs.t)
+        if not math.isfinite(t):
+            raise ValueError(f"Observation.t must be finite, got {t}")
+        dt = None
+        if self._prev_t is not None:
+            dt = t - self._prev_t
+            if not dt > 0:
+                raise ValueError(f"Observation.t must increase: {t} after {self._prev_t}")
+        touch = obs.touch
+        if self._n_sensors is None:
+            self._n_sensors = touch.size
+        elif touch.size != self._n_sensors:
+            raise ValueError(f"number of sensors changed from {self._n_sensors} to {touch.size}")
+
+        touch_known = math.isfinite(touch.sum())
+        touched = touch >= cfg.touch_threshold
+        any_touch = bool(touched.any())
+        gamma = (1.0 if any_touch else 0.0) if touch_known else math.nan
+        used = touched if cfg.gating else np.ones(touch.size, dtype=bool)
+        any_used = any_touch if cfg.gating else touch.size > 0
+
+        dist_m = None
+        if any_used or cfg.compute_full:
+            dist_m = hand_sensor_distances_m(np.array((obs.hand_left, obs.hand_right)), obs.sensor_positions)
+        if any_used:
+            near = dist_m[:, used] if cfg.gating else dist_m
+            d_m = float(near.min())
+            left_on, right_on = hand_gaze_gates(near)
+        else:
+            d_m, left_on, right_on = math.inf, False, False
+
+        angles = self._gaze_angles(obs, left_on, right_on)
+        if any(a != a for a in angles):  # NaN anywhere: Python's min() would hide it
+            alpha_rad = math.nan
+        else:
+            alpha_rad = min(angles, default=math.inf)
+        if not touch_known and cfg.gating:  # which sensors gate d' and the hand angles is unknown
+            d_m = alpha_rad = math.nan
+
+        d = _unit(d_m / s.d_max_m)
+        alpha = _unit(alpha_rad / s.alpha_max_rad)
+        if dt is None:
+            d_dot = alpha_dot = 0.0
+        else:
+            d_dot = _unit(abs(d - self._prev_d) * s.d_max_m / (dt * s.d_dot_max_mps))
+            alpha_dot = _unit(abs(alpha - self._prev_alpha) * s.alpha_max_rad / (dt * s.alpha_dot_max_radps))
+
+        full = None
+        if cfg.compute_full:
+            full = self._full_vector(touched, touch_known, used, dist_m, np.array(angles), dt)
+        self._prev_t, self._prev_d, self._prev_alpha = t, d, alpha
+        return FrameFeatures(t, np.array((gamma, d, d_dot, alpha, alpha_dot)), d_m, alpha_rad, full)
+
+    def _gaze_angles(self, obs: Observation, left_on: bool, right_on: bool) -> list[float]:
+        """alpha_i (rad) per POI; inf for a hand POI that eq. (3) gates off."""
+        hx, hy = obs.head_px.tolist()
+        gx, gy = obs.gaze_px.tolist()
+        ux, uy = gx - hx, gy - hy
+        angles = []
+        for i, name in enumerate(self.config.poi_names):
+            if (i == self._left_poi and not left_on) or (i == self._right_poi and not right_on):
+                angles.append(math.inf)
+                continue
+            try:
+                px, py = obs.poi_px[name].tolist()
+            except KeyError:
+                raise ValueError(
+                    f"observation at t={obs.t} has no point of interest {name!r} "
+                    f"(it has {sorted(obs.poi_px)}); set FeatureConfig.poi_names to match"
+                ) from None
+            angles.append(angle_between_2d(ux, uy, px - hx, py - hy))
+        return angles
+
+    def _full_vector(self, touched, touch_known, used, dist_m, angles, dt) -> np.ndarray:
+        s = self.scaling
+        gamma_vec = touched.astype(float) if touch_known else np.full(touched.size, np.nan)
+        d_full = gated_distances(dist_m, used, s.d_max_m)
+        if not touch_known and self.config.gating:
+            d_full[:] = np.nan
+        alpha_full = scale_to_unit(angles, s.alpha_max_rad)
+        if dt is None:
+            d_dot_full = np.zeros_like(d_full)
+            alpha_dot_full = np.zeros_like(alpha_full)
+        else:
+            d_dot_full = backward_speed(d_full, self._prev_d_full, dt, s.d_max_m, s.d_dot_max_mps)
+            alpha_dot_full = backward_speed(alpha_full, self._prev_alpha_full, dt, s.alpha_max_rad,
+                                            s.alpha_dot_max_radps)
+        self._prev_d_full, self._prev_alpha_full = d_full, alpha_full
+        return np.concatenate((gamma_vec, d_full.ravel(), d_dot_full.ravel(), alpha_full, alpha_dot_full))

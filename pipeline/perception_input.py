@@ -1,0 +1,61 @@
+"""From what perception reports (skeletons, gaze, touch, POIs) to one :class:`Observation`.
+
+The simulated perception calls this, and so would a real robot's recordings: spurious
+skeletons are dropped by their limb lengths, the user is the most complete remaining one, and
+its wrists are the hands (the user's left hand = BODY_25 ``left_wrist``).
+"""
+from __future__ import annotations
+
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from .observation import LEFT_HAND_POI, NAN2, NAN3, RIGHT_HAND_POI, Observation
+from .skeleton import Skeleton, SkeletonCheck, is_plausible
+
+
+def select_user(skeletons: Sequence[Skeleton], check: SkeletonCheck | None = None) -> Skeleton | None:
+    """The plausible skeleton with the most detected keypoints (then the highest total score)."""
+    valid = [s for s in skeletons if is_plausible(s, check)]
+    if not valid:
+        return None
+    return max(valid, key=lambda s: (s.n_detected, s.total_score))
+
+
+def build_observation(
+    t: float,
+    touch,
+    sensor_positions,
+    skeletons: Sequence[Skeleton],
+    head_px=NAN2,
+    gaze_px=NAN2,
+    poi_px: Mapping[str, np.ndarray] | None = None,
+    check: SkeletonCheck | None = None,
+) -> Observation:
+    """One pipeline frame.
+
+    ``poi_px`` holds the scene's points of interest (tool, screen, ...); the hand POIs
+    ``left_hand`` / ``right_hand`` are added from the user's wrist pixels (NaN when a wrist is
+    not detected or there is no plausible skeleton, and then the 3D hand is NaN too).
+    """
+    user = select_user(skeletons, check)
+    hands = {"left_wrist": NAN3, "right_wrist": NAN3}
+    hand_px = {"left_wrist": NAN2, "right_wrist": NAN2}
+    if user is not None:
+        for wrist in hands:
+            if user.detected(wrist):
+                hands[wrist] = user.point(wrist)
+                hand_px[wrist] = user.pixel(wrist)
+    pois = dict(poi_px or {})
+    pois[LEFT_HAND_POI] = hand_px["left_wrist"]
+    pois[RIGHT_HAND_POI] = hand_px["right_wrist"]
+    return Observation(
+        t=t,
+        touch=touch,
+        sensor_positions=sensor_positions,
+        hand_left=hands["left_wrist"],
+        hand_right=hands["right_wrist"],
+        head_px=head_px,
+        gaze_px=gaze_px,
+        poi_px=pois,
+    )

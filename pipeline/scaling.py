@@ -1,0 +1,110 @@
+"""The four scaling constants that map the features to [0, 1], fitted on training data.
+
+The paper scales hand distance, hand speed, gaze angle and gaze speed by their maxima "as seen
+during training", constant afterwards. They belong to the model: a classifier trained on
+features scaled one way is meaningless on features scaled another, so they are saved with it.
+"""
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict, dataclass, fields
+from pathlib import Path
+from typing import Iterable
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class FeatureScaling:
+    """Maxima in SI units: distance (m), hand speed (m/s), gaze angle (rad), gaze speed (rad/s).
+
+    The defaults are placeholders for data that did not record its own constants: 1 m of
+    hand-sensor distance, 2 m/s, the full angle pi, and 12 rad/s (the paper's CSVs imply a gaze
+    speed maximum of about 3.8 alpha_max per second). Fit them on your training data.
+    """
+
+    d_max_m: float = 1.0
+    d_dot_max_mps: float = 2.0
+    alpha_max_rad: float = math.pi
+    alpha_dot_max_radps: float = 12.0
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if not isinstance(value, (int, float)) or isinstance(value, bool):
+                raise ValueError(f"FeatureScaling.{f.name} must be a number, got {value!r}")
+            if not math.isfinite(value) or value <= 0:
+                raise ValueError(f"FeatureScaling.{f.name} must be finite and > 0, got {value!r}")
+            object.__setattr__(self, f.name, float(value))
+
+    @classmethod
+    def fit(cls, d_m, d_dot_mps, alpha_rad, alpha_dot_radps) -> FeatureScaling:
+        """The maxima of raw training values (NaN and inf, i.e. frames without a value, ignored)."""
+        maxima = {}
+        for name, values in (
+            ("d_max_m", d_m), ("d_dot_max_mps", d_dot_mps),
+            ("alpha_max_rad", alpha_rad), ("alpha_dot_max_radps", alpha_dot_radps),
+        ):
+            v = np.asarray(values, dtype=float).reshape(-1)
+            v = v[np.isfinite(v)]
+            if v.size == 0 or v.max() <= 0:
+                raise ValueError(f"cannot fit {name}: no finite positive training value")
+            maxima[name] = float(v.max())
+        return cls(**maxima)
+
+    @classmethod
+    def fit_episodes(cls, episodes: Iterable[tuple[np.ndarray, np.ndarray, np.ndarray]]) -> FeatureScaling:
+        """Fit from raw per-frame values of whole episodes: ``(t_s, d_m, alpha_rad)`` each.
+
+        ``d_m`` is the frame's smallest hand-to-active-sensor distance and ``alpha_rad`` its
+        smallest ungated gaze angle (``FrameFeatures.d_m`` / ``.alpha_rad``; inf when the frame
+        has none). The speeds are backward differences between consecutive frames where both
+        have a value, so a gating jump (no touch -> touch) does not count as motion.
+        """
+        d_all, a_all, dd_all, da_all = [], [], [], []
+        for t, d, a in episodes:
+            t, d, a = (np.asarray(x, dtype=float).reshape(-1) for x in (t, d, a))
+            if not (t.size == d.size == a.size):
+                raise ValueError("fit_episodes: t, d_m and alpha_rad must have the same length")
+            dt = np.diff(t)
+            if np.any(dt <= 0):
+                raise ValueError("fit_episodes: time stamps must increase within an episode")
+            d_all.append(d)
+            a_all.append(a)
+            with np.errstate(invalid="ignore"):
+                dd_all.append(np.abs(np.diff(d)) / dt)
+                da_all.append(np.abs(np.diff(a)) / dt)
+        if not d_all:
+            raise ValueError("fit_episodes: no episodes")
+        return cls.fit(np.concatenate(d_all), np.concatenate(dd_all),
+                       np.concatenate(a_all), np.concatenate(da_all))
+
+    def to_dict(self) -> dict[str, float]:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data, source: str = "scaling") -> FeatureScaling:
+        names = [f.name for f in fields(cls)]
+        if not isinstance(data, dict):
+            raise ValueError(f"{source}: expected an object with keys {names}, got {type(data).__name__}")
+        missing = [n for n in names if n not in data]
+        extra = [k for k in data if k not in names]
+        if missing or extra:
+            raise ValueError(f"{source}: missing keys {missing}, unknown keys {extra}; expected {names}")
+        try:
+            return cls(**{n: data[n] for n in names})
+        except ValueError as exc:
+            raise ValueError(f"{source}: {exc}") from None
+
+    def save(self, path: str | Path) -> None:
+        Path(path).write_text(json.dumps(self.to_dict(), indent=2) + "\n")
+
+    @classmethod
+    def load(cls, path: str | Path) -> FeatureScaling:
+        path = Path(path)
+        try:
+            data = json.loads(path.read_text())
+        except json.JSONDecodeError as exc:
+            raise ValueError(f"{path}: not valid JSON ({exc})") from None
+        return cls.from_dict(data, source=str(path))

@@ -1,0 +1,16 @@
+"""Shared test fixtures."""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+
+@pytest.fixture(scope="session")
+def wong2023_dir() -> Path:
+    """The paper's real data (read-only reference, never copied into the repository)."""
+    root = Path(os.environ.get("PHRI_WONG2023", Path(__file__).resolve().parents[2] / "shared/reference/wong2023"))
+    if not (root / "datasets").is_dir():
+        pytest.skip(f"the paper's data is not at {root} (set PHRI_WONG2023 to its folder)")
+    return root

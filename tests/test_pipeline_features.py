@@ -1,0 +1,193 @@
+"""Per-frame features against numbers worked out by hand (paper eqs. 1-5, METHOD.md)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from pipeline.features import (
+    FeatureConfig, FeatureExtractor, angle_between_2d, full_feature_names, gaze_angle_rad, reduced_from_raw,
+)
+from pipeline.observation import Observation
+from pipeline.scaling import FeatureScaling
+
+# d' = distance / 2 m; hand speed / 1 m/s; alpha' = angle / pi; gaze speed / pi rad/s.
+SCALING = FeatureScaling(d_max_m=2.0, d_dot_max_mps=1.0, alpha_max_rad=math.pi, alpha_dot_max_radps=math.pi)
+# s3 is exactly as far from both hands (binary-exact coordinates): a left/right tie.
+SENSORS = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.5, 0.0, 0.375]])
+LEFT, RIGHT = np.array([0.0, 0.0, 0.25]), np.array([1.0, 0.0, 0.5])
+# Hand -> sensor distances (m): left s0 0.25, s3 sqrt(0.5^2 + 0.125^2); right s1 0.5, s3 the same.
+D_TIE = math.sqrt(0.25 + 0.015625)
+HEAD, GAZE = (100.0, 100.0), (200.0, 100.0)  # looking along +x in the image
+# Angles to the gaze (rad) / pi: left hand atan(2)/pi, right hand 1/4, tool 1, screen 1/2, workpiece 3/4.
+POIS = {"left_hand": (200.0, 300.0), "right_hand": (200.0, 200.0), "tool_tip": (0.0, 100.0),
+        "screen": (100.0, 0.0), "workpiece": (0.0, 200.0)}
+ALPHA_LEFT = math.atan(2.0) / math.pi
+
+
+def frame(t=0.0, touched=(), left=LEFT, right=RIGHT, head=HEAD, gaze=GAZE, sensors=SENSORS, **poi_changes):
+    touch = np.zeros(len(sensors))
+    touch[list(touched)] = 1.0
+    return Observation(t=t, touch=touch, sensor_positions=sensors, hand_left=left, hand_right=right,
+                       head_px=head, gaze_px=gaze, poi_px={**POIS, **poi_changes})
+
+
+def features(*observations, gating=True):
+    extractor = FeatureExtractor(SCALING, FeatureConfig(gating=gating))
+    return [extractor.update(o) for o in observations]
+
+
+def test_no_touch_gates_distances_and_hand_angles():
+    (f,) = features(frame())
+    # gamma' 0, every d = 1; both hand angles gated, min over tool 1, screen 1/2, workpiece 3/4.
+    np.testing.assert_allclose(f.reduced, [0.0, 1.0, 0.0, 0.5, 0.0])
+    assert f.d_m == math.inf and f.alpha_rad == pytest.approx(math.pi / 2)
+
+
+def test_left_hand_touch_computes_only_the_left_hand_angle():
+    (f,) = features(frame(touched=[0]))
+    # d' = 0.25 m / 2 m; alpha_L = atan(2)/pi = 0.3524 < screen 0.5; alpha_R (0.25) gated off.
+    np.testing.assert_allclose(f.reduced, [1.0, 0.125, 0.0, ALPHA_LEFT, 0.0])
+
+
+def test_right_hand_touch_computes_only_the_right_hand_angle():
+    (f,) = features(frame(touched=[1]))
+    np.testing.assert_allclose(f.reduced, [1.0, 0.25, 0.0, 0.25, 0.0])
+
+
+def test_both_hands_touching_compute_both_angles():
+    (f,) = features(frame(touched=[0, 1]))
+    # d' = min(0.125, 0.25); alpha' = min(alpha_L 0.352, alpha_R 0.25).
+    np.testing.assert_allclose(f.reduced, [1.0, 0.125, 0.0, 0.25, 0.0])
+
+
+def test_equidistant_sensor_goes_to_the_left_hand():
+    (f,) = features(frame(touched=[3]))
+    # d_L3 == d_R3: "<=" gives it to the left hand, so alpha_R (0.25) stays gated.
+    np.testing.assert_allclose(f.reduced, [1.0, D_TIE / 2.0, 0.0, ALPHA_LEFT, 0.0])
+
+
+def test_right_hand_strictly_closer_takes_the_sensor():
+    closer_right = RIGHT - np.array([0.0, 0.0, 2.0**-10])  # now d_R3 < d_L3
+    (f,) = features(frame(touched=[3], right=closer_right))
+    assert f.alpha == pytest.approx(0.25)  # alpha_R computed, alpha_L gated
+
+
+def test_speeds_use_the_real_time_between_frames():
+    moved = np.array([0.0, 0.0, 0.5])  # left hand to s0: 0.25 m -> 0.5 m, d' 0.125 -> 0.25
+    for dt, expected in ((0.5, 0.5), (0.4, 0.625), (0.25, 1.0)):
+        _, f = features(frame(0.0, [0]), frame(dt, [0], left=moved, left_hand=(200.0, 200.0)))
+        # d_dot' = |0.25 - 0.125| * 2 m / (dt * 1 m/s); alpha' goes atan(2)/pi -> 1/4.
+        assert f.d_dot == pytest.approx(expected)
+        assert f.alpha_dot == pytest.approx(min(1.0, (ALPHA_LEFT - 0.25) * math.pi / (dt * math.pi)))
+
+
+def test_first_frame_has_zero_speed_and_gating_jump_saturates():
+    first, second = features(frame(0.0), frame(0.5, [0]))
+    assert first.d_dot == 0.0 and first.alpha_dot == 0.0
+    # d' 1 -> 0.125 in 0.5 s: 0.875 * 2 / 0.5 = 3.5, clipped to 1.
+    assert second.d_dot == 1.0
+
+
+def test_values_beyond_the_training_maxima_are_clipped():
+    far = np.array([10.0, 10.0, 10.0])
+    (f,) = features(frame(touched=[0], left=far, right=far))
+    assert f.d == 1.0
+
+
+def test_hp_only_ablation_has_no_gating():
+    (f,) = features(frame(), gating=False)
+    # Untouched sensors count: d' = left to s0 = 0.125; hands assigned over all sensors.
+    assert f.d == pytest.approx(0.125)
+    assert f.alpha == pytest.approx(0.25)
+    assert f.gamma == 0.0
+
+
+def test_full_vector_layout_and_consistency_with_reduced():
+    (f,) = features(frame(touched=[0]))
+    names = full_feature_names(4)
+    assert f.full.shape == (len(names),) == (5 * 4 + 2 * 5,)
+    full = dict(zip(names, f.full))
+    assert [full[f"gamma[{j}]"] for j in range(4)] == [1.0, 0.0, 0.0, 0.0]
+    assert full["d_L[0]"] == pytest.approx(0.125)
+    assert full["d_R[0]"] == pytest.approx(math.sqrt(1.25) / 2.0)  # right hand to s0
+    assert full["d_L[1]"] == 1.0 and full["d_R[1]"] == 1.0  # untouched: gated
+    assert full["alpha[right_hand]"] == 1.0 and full["alpha[screen]"] == pytest.approx(0.5)
+    d_full = f.full[4:12]
+    alpha_full = f.full[20:25]
+    assert f.d == d_full.min() and f.alpha == alpha_full.min()
+
+
+@pytest.mark.parametrize("change, valid", [
+    (dict(touched=[0], left=np.full(3, np.nan)), False),    # touching, a hand not seen
+    (dict(left=np.full(3, np.nan), right=np.full(3, np.nan)), True),  # no touch: hands not needed
+    (dict(touched=[1], head=(np.nan, np.nan), gaze=(np.nan, np.nan)), False),  # no gaze estimate
+    (dict(left_hand=(np.nan, np.nan)), True),                # gated hand POI not visible
+    (dict(touched=[0], screen=(np.nan, np.nan)), False),     # an ungated POI not visible
+    (dict(gaze=HEAD), False),                                # zero-length gaze
+])
+def test_missing_inputs_make_the_frame_invalid_only_where_needed(change, valid):
+    (f,) = features(frame(**change))
+    assert f.valid is valid
+    if not valid:
+        assert np.isnan(f.reduced).any()
+
+
+def test_non_finite_touch_reading_is_invalid_unless_touch_is_unused():
+    touch = np.array([0.0, 0.0, np.nan, 0.0])
+    obs = Observation(0.0, touch, SENSORS, LEFT, RIGHT, HEAD, GAZE, POIS)
+    (f,) = features(obs)
+    assert not f.valid and np.isnan(f.d)
+    (ungated,) = features(obs, gating=False)  # HP-only: the distance needs no touch reading
+    assert ungated.d == pytest.approx(0.125) and np.isnan(ungated.gamma)
+
+
+def test_bad_sequences_raise():
+    extractor = FeatureExtractor(SCALING)
+    extractor.update(frame(1.0))
+    with pytest.raises(ValueError, match="must increase"):
+        extractor.update(frame(1.0))
+    with pytest.raises(ValueError, match="number of sensors"):
+        extractor.update(frame(2.0, sensors=SENSORS[:3]))
+    with pytest.raises(ValueError, match="no point of interest 'screen'"):
+        obs = frame(3.0)
+        FeatureExtractor(SCALING).update(
+            Observation(3.0, obs.touch, SENSORS, LEFT, RIGHT, HEAD, GAZE,
+                        {k: v for k, v in POIS.items() if k != "screen"}))
+
+
+def test_angle_between_2d():
+    assert angle_between_2d(1, 0, 0, 1) == pytest.approx(math.pi / 2)
+    assert angle_between_2d(1, 0, -1, 0) == pytest.approx(math.pi)
+    assert angle_between_2d(1, 0, 1, -1) == pytest.approx(math.pi / 4)  # unsigned
+    assert math.isnan(angle_between_2d(0, 0, 1, 0))
+    assert gaze_angle_rad(HEAD, GAZE, POIS["workpiece"]) == pytest.approx(3 * math.pi / 4)
+
+
+def test_offline_scaling_gives_what_the_extractor_gives():
+    rng = np.random.default_rng(3)
+    observations, t = [], 0.0
+    for _ in range(40):
+        t += rng.uniform(0.1, 0.4)
+        touched = list(np.flatnonzero(rng.random(4) < 0.3))
+        observations.append(frame(t, touched, left=LEFT + rng.normal(0, 0.2, 3),
+                                  right=RIGHT + rng.normal(0, 0.2, 3), gaze=(200.0, 100.0 + rng.normal(0, 80))))
+    online = features(*observations)
+    offline = reduced_from_raw([f.t for f in online], [f.gamma for f in online],
+                               [f.d_m for f in online], [f.alpha_rad for f in online], SCALING)
+    np.testing.assert_array_equal(offline, np.array([f.reduced for f in online]))
+
+
+def test_scaling_fit_save_load(tmp_path):
+    inf = math.inf
+    # Speeds only between frames that both have a value: |0.3 - 0.5| / 0.5 and |0.4 - 0.2| / 0.5.
+    fitted = FeatureScaling.fit_episodes([([0.0, 0.5, 1.0], [inf, 0.5, 0.3], [0.2, 0.4, inf])])
+    assert fitted == FeatureScaling(d_max_m=0.5, d_dot_max_mps=0.4, alpha_max_rad=0.4, alpha_dot_max_radps=0.4)
+    fitted.save(tmp_path / "s.json")
+    assert FeatureScaling.load(tmp_path / "s.json") == fitted
+    with pytest.raises(ValueError, match="d_max_m"):
+        FeatureScaling(d_max_m=0.0)
+    (tmp_path / "bad.json").write_text('{"d_max_m": 1.0}')
+    with pytest.raises(ValueError, match="bad.json: missing keys"):
+        FeatureScaling.load(tmp_path / "bad.json")

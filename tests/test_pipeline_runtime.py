@@ -1,0 +1,94 @@
+"""The per-frame recognizer: observation -> features -> classifier -> smoothing, fail-safe."""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+from sklearn.svm import SVC
+
+from pipeline.datasets import Dataset
+from pipeline.feature_sets import FeatureSet
+from pipeline.knn import FastKNN
+from pipeline.model_io import save_model, train_model
+from pipeline.observation import Observation
+from pipeline.runtime import IntentionRecognizer
+
+SENSORS = np.array([[0.5, 0.0, 1.0], [0.5, 0.3, 1.0]])
+TOUCHING = np.array([0.5, 0.0, 1.02])  # left hand on sensor 0: d' = 0.02 with d_max = 1 m
+ELSEWHERE = np.array([0.9, -0.4, 1.1])
+HEAD = (100.0, 100.0)
+AT_TOOL, AWAY = (200.0, 100.0), (100.0, 0.0)  # tool straight ahead / 90 degrees off
+POIS = {"left_hand": (150.0, 150.0), "right_hand": (60.0, 140.0), "tool_tip": (300.0, 100.0),
+        "screen": (100.0, 300.0), "workpiece": (0.0, 100.0)}
+
+
+def training_rows(seed=0) -> Dataset:
+    """Dataset columns TS, HP, GA, GS, HS: touching + small gaze angle = intentional."""
+    rng = np.random.default_rng(seed)
+    n = 150
+    intentional = np.column_stack([np.ones(n), rng.uniform(0, 0.1, n), rng.uniform(0, 0.1, n),
+                                   rng.uniform(0, 0.6, n), rng.uniform(0, 0.2, n)])
+    distracted = np.column_stack([np.ones(n), rng.uniform(0, 0.1, n), rng.uniform(0.4, 1, n),
+                                  rng.uniform(0, 1, n), rng.uniform(0, 0.2, n)])
+    untouched = np.column_stack([np.zeros(n), np.ones(n), rng.uniform(0, 1, n), rng.uniform(0, 1, n),
+                                 np.zeros(n)])
+    X = np.vstack([intentional, distracted, untouched])
+    return Dataset(X, np.repeat([1, 0, 0], n))
+
+
+def observation(t, gaze=AT_TOOL, left=TOUCHING, touch=(1.0, 0.0), head=HEAD):
+    return Observation(t, np.array(touch), SENSORS, left, ELSEWHERE, head, gaze, POIS)
+
+
+def recognizer(feature_set="all", classifier=None):
+    data = training_rows()
+    fs = FeatureSet.parse(feature_set)
+    clf = classifier if classifier is not None else FastKNN(11)
+    return IntentionRecognizer(clf.fit(fs.select(data.X), data.y), fs)
+
+
+def test_attention_flick_hidden_distraction_detected_failure_safe():
+    rec = recognizer()
+    script = [AT_TOOL] * 4 + [AWAY] + [AT_TOOL] + [AWAY] * 3
+    out = [rec.update(observation(0.25 * i, gaze)) for i, gaze in enumerate(script)]
+    assert [o.raw for o in out] == [1, 1, 1, 1, 0, 1, 0, 0, 0]
+    assert all(o.valid for o in out)
+    assert out[4].intentional and out[4].smoothed == 0.75  # the single glance away is hidden
+    assert not out[7].intentional  # 1 of the last 4 frames: the distraction wins
+    assert out[3].features.alpha == 0.0 and out[4].features.alpha == pytest.approx(0.5)
+
+    lost = rec.update(observation(2.25, AT_TOOL, left=np.full(3, np.nan)))  # touching, hand not seen
+    assert not lost.valid and lost.raw == 0 and not lost.intentional
+
+
+def test_no_touch_is_unintentional():
+    rec = recognizer()
+    out = [rec.update(observation(0.25 * i, touch=(0.0, 0.0), left=ELSEWHERE)) for i in range(5)]
+    assert all(o.valid and o.raw == 0 and not o.intentional for o in out)
+    assert out[-1].features.d == 1.0
+
+
+def test_hp_only_model_ignores_the_gaze_and_is_ungated():
+    rec = recognizer("HP")
+    assert not rec.extractor.config.gating
+    est = rec.update(observation(0.0, gaze=(np.nan, np.nan), head=(np.nan, np.nan), touch=(0.0, 0.0)))
+    assert est.valid  # the HP-only model does not need the gaze
+    assert est.features.d == pytest.approx(0.02)  # untouched sensor still counts
+
+
+def test_sklearn_estimators_work_too_and_the_record_is_frozen():
+    rec = recognizer(classifier=SVC(gamma="auto"))
+    est = rec.update(observation(0.0))
+    assert est.raw == 1 and est.intentional
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        est.raw = 0
+
+
+def test_from_model_file(tmp_path):
+    path = tmp_path / "m.json"
+    save_model(train_model(training_rows(), "knn11", "TS+HP+GA+GS"), path)
+    rec = IntentionRecognizer.from_model_file(path, feature_set="TS+HP+GA+GS")
+    assert rec.update(observation(0.0)).raw == 1
+    rec.reset()
+    assert rec.update(observation(0.0, AWAY)).raw == 0
