@@ -1,0 +1,179 @@
+"""The overhead RGB-D camera: a RealSense D435 model rendered by PyBullet.
+
+Field of view: the D435 colour stream is 69 x 42 degrees at 16:9 (1920 x 1080). Its 4:3 modes
+(640 x 480, 320 x 240 after scaling) keep the full sensor height and crop the sides, so this
+model keeps the vertical field of view (42 degrees) for every size and derives the horizontal
+one from the aspect ratio: 69 degrees at 16:9 (1280 x 720), 54 degrees at 4:3.
+
+Pixels follow OpenCV: (u, v) = (column, row) with (0, 0) the centre of the top-left pixel;
+the camera frame is x right, y down, z forward (optical axis). Depth is metric along z.
+"""
+from __future__ import annotations
+
+import math
+import pkgutil
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet as p
+
+MAX_WIDTH_PX, MAX_HEIGHT_PX = 1280, 720
+
+
+@dataclass(frozen=True)
+class CameraConfig:
+    width_px: int = 320
+    height_px: int = 240
+    fov_y_deg: float = 42.0  # D435 colour, vertical
+    near_m: float = 0.1
+    far_m: float = 6.0
+    # 0.85 m above Baxter's head (head pan joint at 1.61 m), looking down at the user's side.
+    position_m: tuple[float, float, float] = (0.06, 0.0, 2.46)
+    target_m: tuple[float, float, float] = (1.2, -0.5, 1.1)
+    use_egl: bool = False
+
+    def __post_init__(self) -> None:
+        if not (0 < self.width_px <= MAX_WIDTH_PX and 0 < self.height_px <= MAX_HEIGHT_PX):
+            raise ValueError(f"camera size must be at most {MAX_WIDTH_PX} x {MAX_HEIGHT_PX} px, "
+                             f"got {self.width_px} x {self.height_px}")
+        if not 0 < self.near_m < self.far_m:
+            raise ValueError(f"camera needs 0 < near_m < far_m, got {self.near_m}, {self.far_m}")
+        if not 0 < self.fov_y_deg < 180:
+            raise ValueError(f"camera fov_y_deg must be in (0, 180), got {self.fov_y_deg}")
+
+
+@dataclass(frozen=True)
+class CameraFrame:
+    rgb: np.ndarray  # (H, W, 3) uint8
+    depth_m: np.ndarray  # (H, W) float32, along the optical axis; far_m where nothing is seen
+    seg_body: np.ndarray  # (H, W) int32 body unique id, -1 for background
+    seg_link: np.ndarray  # (H, W) int32 link index (-1 = base or background)
+    t: float
+
+
+def look_at(position, target, up=(0.0, 0.0, 1.0)) -> np.ndarray:
+    """4x4 pose of an OpenCV camera at `position` looking at `target` (world to camera axes)."""
+    eye = np.asarray(position, float)
+    forward = np.asarray(target, float) - eye
+    forward /= np.linalg.norm(forward)
+    right = np.cross(forward, np.asarray(up, float))
+    if np.linalg.norm(right) < 1e-9:
+        raise ValueError("camera looks along its up vector; choose another target or up")
+    right /= np.linalg.norm(right)
+    down = np.cross(forward, right)
+    T = np.eye(4)
+    T[:3, 0], T[:3, 1], T[:3, 2], T[:3, 3] = right, down, forward, eye
+    return T
+
+
+def load_egl_plugin(client: int) -> int:
+    """Load PyBullet's EGL renderer into `client`; raise if it cannot (never render blank frames).
+
+    Must run before any body exists in the client: bodies created earlier are invisible to it.
+    """
+    loader = pkgutil.get_loader("eglRenderer")
+    if loader is None:
+        raise RuntimeError("EGL renderer requested but PyBullet's eglRenderer module is not installed")
+    if p.getNumBodies(physicsClientId=client) > 0:
+        raise RuntimeError("the EGL plugin must be loaded before any body is created")
+    plugin = p.loadPlugin(loader.get_filename(), "_eglRendererPlugin", physicsClientId=client)
+    if plugin < 0:
+        raise RuntimeError("EGL renderer requested but the plugin failed to load (no EGL device?)")
+    return plugin
+
+
+def _principal_point_px(width_px: int, height_px: int, use_egl: bool) -> tuple[float, float]:
+    """Where the optical axis pierces the image, in OpenCV pixel coordinates.
+
+    An ideal OpenGL raster puts it at ((W - 1) / 2, (H - 1) / 2). TinyRenderer's raster sits half
+    a pixel right and half a pixel up of that: with (W / 2, H / 2 - 1) every pixel of a known
+    box, wall and floor deprojects onto its surface exactly (at 320 x 240 and 640 x 480), while
+    the ideal centre leaves ~4 mm of error at 3 m. The EGL path keeps the ideal centre; it is
+    good to ~5 mm (see tests/test_cell_camera.py).
+    """
+    if use_egl:
+        return width_px / 2 - 0.5, height_px / 2 - 0.5
+    return width_px / 2, height_px / 2 - 1.0
+
+
+class OverheadCamera:
+    """Renders RGB, metric depth and segmentation; converts between pixels and world points."""
+
+    def __init__(self, client: int, config: CameraConfig | None = None, egl_loaded: bool = False):
+        self.client = client
+        self.config = config or CameraConfig()
+        if self.config.use_egl and not egl_loaded:
+            raise RuntimeError("CameraConfig.use_egl is set but the EGL plugin was not loaded "
+                               "(call load_egl_plugin before creating bodies)")
+        c = self.config
+        self.width_px, self.height_px = c.width_px, c.height_px
+        f_px = (c.height_px / 2) / math.tan(math.radians(c.fov_y_deg) / 2)
+        cx_px, cy_px = _principal_point_px(c.width_px, c.height_px, c.use_egl)
+        self.K = np.array([[f_px, 0.0, cx_px], [0.0, f_px, cy_px], [0.0, 0.0, 1.0]])
+        self.fov_x_deg = math.degrees(2 * math.atan(c.width_px / 2 / f_px))
+        self._renderer = p.ER_BULLET_HARDWARE_OPENGL if c.use_egl else p.ER_TINY_RENDERER
+        self._projection = p.computeProjectionMatrixFOV(c.fov_y_deg, c.width_px / c.height_px,
+                                                        c.near_m, c.far_m, physicsClientId=client)
+        self.set_pose(look_at(c.position_m, c.target_m))
+
+    def set_pose(self, T_world_camera: np.ndarray) -> None:
+        """Place the camera: 4x4 pose of the OpenCV camera frame in the world."""
+        T = np.asarray(T_world_camera, float)
+        if T.shape != (4, 4):
+            raise ValueError(f"T_world_camera must be 4x4, got {T.shape}")
+        self.T_world_camera = T.copy()
+        self._T_camera_world = np.linalg.inv(T)
+        gl_from_cv = np.diag([1.0, -1.0, -1.0, 1.0])  # OpenGL camera: y up, looking along -z
+        view = gl_from_cv @ self._T_camera_world
+        self._view = view.T.reshape(-1).tolist()  # column-major, as OpenGL wants it
+
+    def render(self, t: float = float("nan")) -> CameraFrame:
+        c = self.config
+        _, _, rgba, zbuf, seg = p.getCameraImage(
+            c.width_px, c.height_px, self._view, self._projection, renderer=self._renderer,
+            flags=p.ER_SEGMENTATION_MASK_OBJECT_AND_LINKINDEX, shadow=0, physicsClientId=self.client)
+        rgba = np.asarray(rgba, dtype=np.uint8).reshape(c.height_px, c.width_px, 4)
+        zbuf = np.asarray(zbuf, dtype=np.float64).reshape(c.height_px, c.width_px)
+        seg = np.asarray(seg, dtype=np.int64).reshape(c.height_px, c.width_px)
+        depth = c.far_m * c.near_m / (c.far_m - (c.far_m - c.near_m) * zbuf)
+        background = seg < 0
+        seg_body = np.where(background, -1, seg & ((1 << 24) - 1)).astype(np.int32)
+        seg_link = np.where(background, -1, (seg >> 24) - 1).astype(np.int32)
+        return CameraFrame(np.ascontiguousarray(rgba[..., :3]), depth.astype(np.float32),
+                           seg_body, seg_link, t)
+
+    # --- geometry ---------------------------------------------------------------------------
+    def project(self, points_world) -> tuple[np.ndarray, np.ndarray]:
+        """World points (N, 3) -> pixels (N, 2) [u, v] and depths (N,) along the optical axis."""
+        pts = np.atleast_2d(np.asarray(points_world, float))
+        if pts.shape[1] != 3:
+            raise ValueError(f"points_world must have shape (N, 3), got {pts.shape}")
+        cam = pts @ self._T_camera_world[:3, :3].T + self._T_camera_world[:3, 3]
+        z = cam[:, 2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            uv = (cam[:, :2] / z[:, None]) * np.diag(self.K)[:2] + self.K[:2, 2]
+        uv[z <= 0] = np.nan  # behind the camera: no pixel
+        return uv, z
+
+    def deproject(self, pixels, depth_m) -> np.ndarray:
+        """Pixels (N, 2) [u, v] with depths (N,) along the optical axis -> world points (N, 3)."""
+        uv = np.atleast_2d(np.asarray(pixels, float))
+        z = np.atleast_1d(np.asarray(depth_m, float))
+        if uv.shape[1] != 2 or z.shape != (uv.shape[0],):
+            raise ValueError(f"need pixels (N, 2) and depth_m (N,), got {uv.shape} and {z.shape}")
+        xy = (uv - self.K[:2, 2]) / np.diag(self.K)[:2] * z[:, None]
+        cam = np.column_stack([xy, z])
+        return cam @ self.T_world_camera[:3, :3].T + self.T_world_camera[:3, 3]
+
+    def depth_at(self, frame: CameraFrame, pixels) -> np.ndarray:
+        """Depth (N,) at the nearest pixel of each (u, v); NaN outside the image."""
+        uv = np.atleast_2d(np.asarray(pixels, float))
+        out = np.full(len(uv), np.nan)
+        ok = np.all(np.isfinite(uv), axis=1)
+        cols = np.rint(uv[ok, 0]).astype(int)
+        rows = np.rint(uv[ok, 1]).astype(int)
+        inside = (cols >= 0) & (cols < self.width_px) & (rows >= 0) & (rows < self.height_px)
+        vals = np.full(ok.sum(), np.nan)
+        vals[inside] = frame.depth_m[rows[inside], cols[inside]]
+        out[ok] = vals
+        return out
