@@ -11,7 +11,7 @@ impedance torques, ``stepSimulation``, t += dt, touch-skin schedule, tool/workpi
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Callable
 
 import numpy as np
@@ -36,7 +36,9 @@ class WorldConfig:
     sensing_distance_m: float = 0.005
     camera_width: int = 320
     camera_height: int = 240
-    use_egl: bool = False
+    use_egl: bool = False  # the pipeline camera renders with EGL (else TinyRenderer)
+    video_egl: bool = False  # load EGL for other cameras (the demo's video) only
+    connection_mode: str = "direct"  # "direct" (headless) or "gui" (PyBullet's window, one per process)
     gravity_m_s2: float = 9.81
     self_collision: bool = True
     initial_mode: str = "stiff"
@@ -49,6 +51,8 @@ class WorldConfig:
     def __post_init__(self) -> None:
         if not self.physics_hz > 0:
             raise ValueError(f"WorldConfig.physics_hz must be > 0, got {self.physics_hz}")
+        if self.connection_mode not in ("direct", "gui"):
+            raise ValueError(f"WorldConfig.connection_mode must be 'direct' or 'gui', got {self.connection_mode!r}")
 
 
 @dataclass(frozen=True)
@@ -67,7 +71,9 @@ class World:
     def __init__(self, config: WorldConfig | None = None, seed: int = 0):
         self.config = config or WorldConfig()
         cfg = self.config
-        self.client = p.connect(p.DIRECT)
+        self.client = p.connect(p.GUI if cfg.connection_mode == "gui" else p.DIRECT)
+        if self.client < 0:
+            raise ConnectionError(f"p.connect failed (connection_mode={cfg.connection_mode!r}; one GUI per process)")
         try:
             self._build(cfg)
         except Exception:
@@ -78,7 +84,8 @@ class World:
     def _build(self, cfg: WorldConfig) -> None:
         cam_cfg = CameraConfig(**{**cfg.camera.__dict__, "width_px": cfg.camera_width,
                                   "height_px": cfg.camera_height, "use_egl": cfg.use_egl})
-        if cfg.use_egl:
+        self.video_egl = bool(cfg.use_egl or cfg.video_egl)
+        if self.video_egl:
             load_egl_plugin(self.client)  # before any body, or they would render blank
         self.dt = 1.0 / cfg.physics_hz
         p.setTimeStep(self.dt, physicsClientId=self.client)
@@ -100,7 +107,7 @@ class World:
         workpiece_top = np.array([wp.center[0], wp.center[1], wp.top_z])
         self.pois.register("workpiece", lambda: workpiece_top.copy())
         self._hooks: list[Callable[[World], None]] = []
-        if cfg.use_egl:
+        if self.video_egl:
             self._check_not_blank()
 
     # --- Gymnasium-like surface ---------------------------------------------------------------
@@ -170,6 +177,9 @@ class World:
             normal_force_n=float(sum(c[9] for c in contacts))))
 
     def _check_not_blank(self) -> None:
-        frame = self.camera.render(0.0)
+        if self.camera.config.use_egl:
+            frame = self.camera.render(0.0)
+        else:  # the pipeline camera stays on TinyRenderer: check EGL with a throwaway camera
+            frame = OverheadCamera(self.client, replace(self.camera.config, use_egl=True), egl_loaded=True).render(0.0)
         if not np.any(frame.seg_body == self.robot.body_id):
             raise RuntimeError("EGL renderer loaded but renders a blank scene (robot not in view)")

@@ -1,10 +1,42 @@
-"""`phri-demo gui` (not implemented yet)."""
+"""`phri-demo gui`: the interactive demo in PyBullet's window (needs a display).
+
+    phri-demo gui [--safety on|off] [--seed N] [--train-data CSV] [--pipeline-hz HZ]
+
+Keys t (safety stop), h (look away / look back), b (bump), q (quit); see
+:mod:`demo.interactive`. Without a display it says why on stderr and exits with status 2.
+"""
 from __future__ import annotations
+
+import sys
 
 
 def add_arguments(parser) -> None:
-    pass
+    parser.add_argument("--safety", choices=("on", "off"), default="on",
+                        help="safety stop at the start: on = Case 1, off = Case 2 (key t toggles it)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the person's script and the sensors' noise")
+    parser.add_argument("--train-data", default=None, metavar="CSV",
+                        help="train the robot's kNN-11 on this CSV (default: the synthetic training data)")
+    parser.add_argument("--pipeline-hz", type=float, default=10.0,
+                        help="camera pipeline rate (Hz; the paper's about 4-10)")
+    parser.add_argument("--no-real-time", action="store_true",
+                        help="run as fast as the simulation goes instead of at the wall clock's pace")
 
 
 def run(args) -> int:
-    raise NotImplementedError("phri-demo gui is not implemented yet")
+    from demo.interactive import GuiConfig, GuiUnavailable, check_display, run_gui
+
+    if not args.pipeline_hz > 0:
+        raise ValueError(f"--pipeline-hz must be > 0, got {args.pipeline_hz}")
+    try:
+        check_display()  # before training: fail in a blink, not after the model is built
+        from demo.robot_model import train_robot_model
+
+        model = train_robot_model(args.train_data)
+        run_gui(model, GuiConfig(safety=args.safety == "on", seed=args.seed, pipeline_hz=args.pipeline_hz,
+                                 real_time=not args.no_real_time))
+    except GuiUnavailable as exc:
+        print(f"phri-demo gui: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:  # Ctrl-C in the terminal ends the session like the quit key
+        return 0
+    return 0
