@@ -11,7 +11,10 @@ the camera frame is x right, y down, z forward (optical axis). Depth is metric a
 from __future__ import annotations
 
 import math
-import pkgutil
+import contextlib
+import importlib.util
+import os
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -66,17 +69,37 @@ def look_at(position, target, up=(0.0, 0.0, 1.0)) -> np.ndarray:
     return T
 
 
+@contextlib.contextmanager
+def quiet_native_stdout():
+    """Silence what PyBullet's C code prints to stdout (the EGL plugin's driver banner)."""
+    sys.stdout.flush()
+    try:
+        saved = os.dup(1)
+    except OSError:  # no real stdout (some test runners): nothing to silence
+        yield
+        return
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 1)
+        yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+        os.close(devnull)
+
+
 def load_egl_plugin(client: int) -> int:
     """Load PyBullet's EGL renderer into `client`; raise if it cannot (never render blank frames).
 
     Must run before any body exists in the client: bodies created earlier are invisible to it.
     """
-    loader = pkgutil.get_loader("eglRenderer")
-    if loader is None:
+    spec = importlib.util.find_spec("eglRenderer")
+    if spec is None or not spec.origin:
         raise RuntimeError("EGL renderer requested but PyBullet's eglRenderer module is not installed")
     if p.getNumBodies(physicsClientId=client) > 0:
         raise RuntimeError("the EGL plugin must be loaded before any body is created")
-    plugin = p.loadPlugin(loader.get_filename(), "_eglRendererPlugin", physicsClientId=client)
+    with quiet_native_stdout():
+        plugin = p.loadPlugin(spec.origin, "_eglRendererPlugin", physicsClientId=client)
     if plugin < 0:
         raise RuntimeError("EGL renderer requested but the plugin failed to load (no EGL device?)")
     return plugin

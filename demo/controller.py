@@ -1,9 +1,14 @@
 """Joint impedance by torque control, with a compliant and a stiff preset.
 
-    tau = -Kp (q - q_d) - Kd (qd - qd_d) + g(q) + C(q, qd) qd,   clipped to the URDF efforts
+    tau = clip(-Kp (q - q_d) - Kd (qd - qd_d), URDF efforts) + g(q) + C(q, qd) qd
 
 The gravity and Coriolis terms come from PyBullet's inverse dynamics of the whole multibody at
-zero acceleration, once per step for all joints. The same preset drives both arms (the robot
+zero acceleration, once per step for all joints. The impedance part is clipped to the URDF's
+efforts, the compensation is not: Baxter carries its arms' weight itself (the big springs on the
+shoulder s1 joints and its own gravity compensation, which METHOD.md asks us to add in
+simulation), so the motors' 50 / 15 N m are all left for the impedance. Clipping the sum
+instead would leave s1 about 16 N m in the ready pose, and the "stiff" arm would sag under a
+40 N push. The same preset drives both arms (the robot
 stiffens as a whole); the head pan has its own fixed gains.
 
 Switching presets (the intention state changed):
@@ -41,10 +46,10 @@ class ArmGains:
 # Damping is set near critical, Kd ~ 2 zeta sqrt(Kp M_ii), with M_ii the diagonal of Baxter's
 # joint-space inertia in the ready pose (about 1.9, 2.1, 1.2, 1.2, 0.3, 0.3, 0.003 kg m^2).
 GAIN_PRESETS: dict[str, ArmGains] = {
-    # Stiff: a 30 N push down on the drill tip moves it ~1.5 cm (shoulder and elbow springs of
-    # 1-2 kN m/rad); the wrist stays at 50-150 N m/rad, its 15 N m effort limit would cap more.
-    "stiff": ArmGains(kp=(1500.0, 2000.0, 800.0, 1200.0, 150.0, 150.0, 50.0),
-                      kd=(100.0, 120.0, 60.0, 75.0, 12.0, 12.0, 0.6)),
+    # Stiff: a 60 N push on the wrist moves the drill tip about 1-2 cm (shoulder and elbow springs
+    # of 3-6 kN m/rad, whose 50 N m efforts cap a push of about 60 N at 0.8 m).
+    "stiff": ArmGains(kp=(5000.0, 6000.0, 3000.0, 4000.0, 500.0, 500.0, 80.0),
+                      kd=(136.0, 157.0, 84.0, 97.0, 17.0, 17.0, 0.7)),
     # Compliant: springs 100x softer, zeta ~ 0.7: the user moves the arm with a few newtons.
     "compliant": ArmGains(kp=(15.0, 15.0, 10.0, 10.0, 3.0, 3.0, 1.0),
                           kd=(7.5, 8.0, 5.0, 5.0, 1.3, 1.3, 0.07)),
@@ -145,9 +150,9 @@ class ImpedanceController:
         return tau
 
     def torque(self, q: np.ndarray, qd: np.ndarray, bias: np.ndarray) -> np.ndarray:
-        """The impedance law for given state and gravity + Coriolis torques, clipped."""
-        tau = -self.kp * (q - self.q_desired) - self.kd * (qd - self.qd_desired) + self._hold + bias
-        return np.clip(tau, -self._effort, self._effort)
+        """The impedance law (clipped to the efforts) plus the gravity + Coriolis torques ``bias``."""
+        impedance = -self.kp * (q - self.q_desired) - self.kd * (qd - self.qd_desired) + self._hold
+        return np.clip(impedance, -self._effort, self._effort) + bias
 
     # --- internals --------------------------------------------------------------------------
     def _preset_gains(self, mode: str) -> tuple[np.ndarray, np.ndarray]:

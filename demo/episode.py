@@ -33,8 +33,8 @@ class VideoConfig:
     width_px: int = 640
     height_px: int = 480
     renderer: str = "auto"  # "egl" (fail if it cannot load), "tiny", or "auto" (EGL when it loads)
-    eye_m: tuple[float, float, float] = (2.3, -2.1, 1.85)
-    target_m: tuple[float, float, float] = (0.55, -0.35, 1.05)
+    eye_m: tuple[float, float, float] = (1.0, -2.7, 1.75)
+    target_m: tuple[float, float, float] = (0.55, -0.3, 1.0)
     fov_y_deg: float = 45.0
 
 
@@ -150,7 +150,7 @@ class CaseRunner:
                         recorder.record_frame(record)
                     if on_frame is not None:
                         on_frame(record, estimate, observation)
-                    progress.update(pipeline_every / cfg.physics_hz)
+                    progress.update(min(world.t, duration) - progress.n)
                 if video_every is not None and step % video_every == 0:
                     recorder.record_video_frame(self._video_frame(last_view))
                 next_stop = min(_next_multiple(step, pipeline_every),
@@ -233,6 +233,8 @@ def _next_multiple(step: int, every: int) -> int:
 
 
 class _NoProgress:
+    n = 0.0
+
     def update(self, n) -> None:
         pass
 

@@ -210,6 +210,10 @@ class ScriptedHuman:
                 if grasp is None:
                     warnings.warn(f"t={t:.2f} s: guide({channel!r}) without a grasp; ignored")
                 else:
+                    # A new guiding motion starts from where the hand is, not from where a push
+                    # before it was straining to go: a user who looks back at a stiff arm eases off.
+                    grasp.goal = grasp.point_state()[0].copy()
+                    grasp.goal_velocity = np.zeros(3)
                     s["goal0"] = grasp.goal.copy()
             elif isinstance(action, Release) or action is None:
                 self._anchors.pop(channel, None)

@@ -31,12 +31,12 @@ def resolve_training_csv(path: str | Path | None) -> Path:
     if path is None or str(path) == "default":
         if not DEFAULT_TRAIN_CSV.is_file():
             raise FileNotFoundError(
-                f"the default synthetic training data {DEFAULT_TRAIN_CSV} is missing; regenerate it "
-                "with the recipe in demo/data/README.md or pass --train-data PATH")
+                f"the default synthetic training data {DEFAULT_TRAIN_CSV} is missing; regenerate it with "
+                "the recipe in demo/data/README.md (`phri-demo dataset ...`) or pass a CSV path")
         return DEFAULT_TRAIN_CSV
     path = Path(path)
     if not path.is_file():
-        raise FileNotFoundError(f"training data {path} does not exist")
+        raise FileNotFoundError(f"dataset file not found: {path}")
     return path
 
 

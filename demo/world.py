@@ -17,7 +17,7 @@ from typing import Callable
 import numpy as np
 import pybullet as p
 
-from .camera import CameraConfig, OverheadCamera, load_egl_plugin
+from .camera import CameraConfig, OverheadCamera, load_egl_plugin, quiet_native_stdout
 from .controller import ControllerConfig, ImpedanceController
 from .poi import PoiRegistry
 from .robot import DEFAULT_URDF, Robot
@@ -147,7 +147,8 @@ class World:
 
     def close(self) -> None:
         if self.client is not None and p.isConnected(self.client):
-            p.disconnect(self.client)
+            with quiet_native_stdout():  # the EGL plugin says goodbye on stdout
+                p.disconnect(self.client)
         self.client = None
 
     def __enter__(self) -> "World":
@@ -180,6 +181,8 @@ class World:
         if self.camera.config.use_egl:
             frame = self.camera.render(0.0)
         else:  # the pipeline camera stays on TinyRenderer: check EGL with a throwaway camera
-            frame = OverheadCamera(self.client, replace(self.camera.config, use_egl=True), egl_loaded=True).render(0.0)
+            with quiet_native_stdout():
+                frame = OverheadCamera(self.client, replace(self.camera.config, use_egl=True),
+                                       egl_loaded=True).render(0.0)
         if not np.any(frame.seg_body == self.robot.body_id):
             raise RuntimeError("EGL renderer loaded but renders a blank scene (robot not in view)")

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from demo import cli
-from demo.commands import train as train_command
+from demo import robot_model
 from pipeline.datasets import Dataset, Sidecar, write_dataset
 from pipeline.feature_sets import PAPER_FEATURE_SETS
 from pipeline.model_io import load_model
@@ -98,7 +98,7 @@ def test_eval_train_test_and_cross_validation(tmp_path):
 
 
 def test_user_errors_are_one_clear_line(tmp_path, monkeypatch, capsys):
-    monkeypatch.setattr(train_command, "DEFAULT_TRAIN_CSV", tmp_path / "default_train.csv")
+    monkeypatch.setattr(robot_model, "DEFAULT_TRAIN_CSV", tmp_path / "default_train.csv")
     assert cli.main(["eval", "--train", "default"]) == 2
     assert "default synthetic training data" in capsys.readouterr().err
     (tmp_path / "bad.csv").write_text("0,1,1,1,0,0\n0,1,1,1,0,5\n")

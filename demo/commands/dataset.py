@@ -1,10 +1,46 @@
-"""`phri-demo dataset` (not implemented yet)."""
+"""`phri-demo dataset`: synthetic training data from randomized simulated episodes.
+
+    phri-demo dataset --episodes N --seconds 20 --seed S --jobs J --out FILE.csv
+                      [--physics-hz 250] [--pipeline-hz 4] [--no-progress]
+
+Writes FILE.csv (the paper's layout), FILE.sidecar.csv (episode, time, ground truth, build,
+activity), FILE.scaling.json, FILE.full.npz and FILE.recipe.json; see demo/dataset_gen.py.
+Same arguments (except --jobs), same bytes.
+"""
 from __future__ import annotations
+
+import shlex
+from pathlib import Path
 
 
 def add_arguments(parser) -> None:
-    pass
+    parser.add_argument("--episodes", type=int, default=38, help="number of episodes (default 38)")
+    parser.add_argument("--seconds", type=float, default=20.0, help="length of each episode in s (default 20)")
+    parser.add_argument("--seed", type=int, default=0, help="dataset seed (default 0)")
+    parser.add_argument("--jobs", type=int, default=1, help="episodes simulated in parallel (processes, default 1)")
+    parser.add_argument("--physics-hz", type=float, default=250.0,
+                        help="physics rate for generation (default 250; the demo runs at 1000)")
+    parser.add_argument("--pipeline-hz", type=float, default=4.0,
+                        help="pipeline frames per second (default 4, the paper's rate)")
+    parser.add_argument("--out", type=Path, required=True, help="dataset CSV to write (NAME.csv)")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
 def run(args) -> int:
-    raise NotImplementedError("phri-demo dataset is not implemented yet")
+    from demo.dataset_gen import GenerationConfig, generate_dataset
+
+    config = GenerationConfig(episodes=args.episodes, seconds=args.seconds, seed=args.seed,
+                              physics_hz=args.physics_hz, pipeline_hz=args.pipeline_hz)
+    command = " ".join(["phri-demo dataset", f"--episodes {config.episodes}", f"--seconds {config.seconds:g}",
+                        f"--seed {config.seed}", f"--physics-hz {config.physics_hz:g}",
+                        f"--pipeline-hz {config.pipeline_hz:g}", f"--out {shlex.quote(args.out.name)}"])
+    summary = generate_dataset(config, args.out, jobs=args.jobs, progress=not args.no_progress, command=command)
+    s = summary
+    print(f"wrote {args.out}: {s.frames} frames ({s.touch_frames} with touch, {s.positives} intentional) "
+          f"from {s.episodes} episodes of {config.seconds:g} s")
+    print(f"left out {s.dropped_touch + s.dropped_free} of {s.simulated_frames} simulated frames whose features "
+          f"perception could not give ({s.dropped_touch} during a touch)")
+    print(f"scaling: {s.scaling.to_dict()}")
+    print(f"{s.wall_s:.1f} s wall with {args.jobs} job(s); {s.simulated_frames / s.episode_cpu_s:.1f} simulated "
+          f"frames per second per core")
+    return 0

@@ -1,10 +1,32 @@
-"""`phri-demo run` (not implemented yet)."""
+"""`phri-demo run SCENARIO --safety on|off --out DIR`: one case of one scenario.
+
+Writes DIR/<scenario>/caseN.mp4, caseN_frames.csv, caseN_summary.json and timeline.png.
+"""
 from __future__ import annotations
+
+from pathlib import Path
 
 
 def add_arguments(parser) -> None:
-    pass
+    parser.add_argument("scenario", help="scenario module in demo/scenarios (e.g. distracted_guidance)")
+    parser.add_argument("--safety", choices=("on", "off"), required=True,
+                        help="on = Case 1 (intention recognition gates compliance), off = Case 2")
+    parser.add_argument("--out", type=Path, required=True, help="output folder")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--train-data", default=None, metavar="CSV",
+                        help="train the robot's kNN-11 on this CSV instead of the committed synthetic data")
+    parser.add_argument("--no-video", action="store_true", help="frames, plot and summary only")
 
 
 def run(args) -> int:
-    raise NotImplementedError("phri-demo run is not implemented yet")
+    import json
+
+    from demo import scenarios
+    from demo.demonstration import CaseJob, run_one_case, write_comparison
+
+    scenarios.load(args.scenario)
+    name, case, summary, events = run_one_case(CaseJob(args.scenario, args.safety == "on", args.out, args.seed,
+                                                       args.train_data, video=not args.no_video))
+    write_comparison(args.out, name, events)
+    print(json.dumps({name: {case: summary}}, indent=2, default=str))
+    return 0

@@ -10,22 +10,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-DEFAULT_TRAIN_CSV = Path(__file__).resolve().parents[1] / "data" / "default_train.csv"
-
-
-def resolve_training_csv(value: str) -> Path:
-    """A dataset path, or ``default`` for the committed synthetic training data."""
-    if value == "default":
-        if not DEFAULT_TRAIN_CSV.is_file():
-            raise FileNotFoundError(
-                f"the default synthetic training data {DEFAULT_TRAIN_CSV} is not there; generate it "
-                f"with `phri-demo dataset --out {DEFAULT_TRAIN_CSV}` or pass a CSV path"
-            )
-        return DEFAULT_TRAIN_CSV
-    path = Path(value)
-    if not path.is_file():
-        raise FileNotFoundError(f"dataset file not found: {path}")
-    return path
+from demo.robot_model import DEFAULT_TRAIN_CSV, resolve_training_csv  # noqa: F401 (re-exported)
 
 
 def load_scaling(csv_path: Path, scaling_file: Path | None):

@@ -24,6 +24,9 @@ class Scenario:
     title: str
     script: Callable[[int], Script]
     build: str = "male_p50"
+    # Which numbers summary.json reports: "distracted_guidance" (needs marks D and E),
+    # "body_collision", or "generic" (frame accuracy, timing).
+    metrics: str = "generic"
 
 
 def available() -> list[str]:

@@ -11,11 +11,13 @@ from demo.script import Script
 
 def script(seed: int) -> Script:
     return (Script(seed)
-            .at(0.0).stand_at((1.35, -0.95), yaw=math.pi).look_at("workpiece").mark("A")
-            .at(1.5).look_away("right").mark("B")
-            .at(2.5).bump("torso", "right_lower_forearm", duration=4.0).mark("C")
-            .at(7.0).walk_to((1.45, -1.2)).mark("D")
+            .at(0.0).stand_at((1.25, -0.45), yaw=math.pi).look_at("workpiece").mark("A")
+            .at(1.0).walk_to((1.0, -0.38), speed=0.5).mark("B")
+            .at(2.0).look_away("right").bump("torso", "right_wrist", duration=6.0, push_m=0.15,
+                                             force_n=60.0).mark("C")
+            .at(8.0).walk_to((1.3, -0.6), speed=0.5).mark("D")
             .end_at(10.0))
 
 
-SCENARIO = Scenario("body_collision", "Body collision (paper Fig. 8)", script, build="male_p50")
+SCENARIO = Scenario("body_collision", "Body collision (paper Fig. 8)", script, build="female_p50",
+                    metrics="body_collision")

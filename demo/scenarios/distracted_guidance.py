@@ -11,14 +11,14 @@ import math
 from demo.scenarios import Scenario
 from demo.script import Script
 
-ALONG = (0.025, 0.0, 0.0)    # guiding speed (m/s): the tool runs along the workpiece's length
+ALONG = (0.012, 0.0, 0.0)    # guiding speed (m/s): the tool runs along the workpiece's length
 LIFT = (-0.01, 0.0, 0.035)   # after E: the user takes the tool up and back
 
 
 def script(seed: int) -> Script:
     return (Script(seed)
-            .at(0.0).stand_at((1.15, -0.55), yaw=math.pi).look_at("tool_tip").mark("A")
-            .at(0.6).reach("right", "right_lower_forearm", duration=1.2)
+            .at(0.0).stand_at((1.2, -0.3), yaw=math.radians(-171)).look_at("tool_tip").mark("A")
+            .at(0.6).reach("right", "right_wrist", duration=1.2)
             .at(2.0).grasp("right").mark("B")
             .at(2.4).look_at("workpiece").guide("right", velocity=ALONG, duration=9.0).mark("C")
             .at(3.1).glance("tool_tip", duration=0.35)
@@ -30,4 +30,5 @@ def script(seed: int) -> Script:
             .end_at(20.0))
 
 
-SCENARIO = Scenario("distracted_guidance", "Distracted guidance (paper Fig. 7)", script, build="male_p50")
+SCENARIO = Scenario("distracted_guidance", "Distracted guidance (paper Fig. 7)", script, build="male_p50",
+                    metrics="distracted_guidance")
