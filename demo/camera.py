@@ -165,6 +165,14 @@ class OverheadCamera:
         return CameraFrame(np.ascontiguousarray(rgba[..., :3]), depth.astype(np.float32),
                            seg_body, seg_link, t)
 
+    def render_rgb(self) -> np.ndarray:
+        """Colour only (H, W, 3) uint8: no segmentation pass, about half the cost of render()."""
+        c = self.config
+        _, _, rgba, _, _ = p.getCameraImage(
+            c.width_px, c.height_px, self._view, self._projection, renderer=self._renderer,
+            flags=p.ER_NO_SEGMENTATION_MASK, shadow=0, physicsClientId=self.client)
+        return np.ascontiguousarray(np.asarray(rgba, dtype=np.uint8).reshape(c.height_px, c.width_px, 4)[..., :3])
+
     # --- geometry ---------------------------------------------------------------------------
     def project(self, points_world) -> tuple[np.ndarray, np.ndarray]:
         """World points (N, 3) -> pixels (N, 2) [u, v] and depths (N,) along the optical axis."""

@@ -32,7 +32,9 @@ class VideoConfig:
     fps: float = 30.0
     width_px: int = 640
     height_px: int = 480
-    renderer: str = "auto"  # "egl" (fail if it cannot load), "tiny", or "auto" (EGL when it loads)
+    # "tiny" (TinyRenderer, CPU, as fast as EGL on llvmpipe for colour-only frames), "egl" (fail
+    # if it cannot load) or "auto" (EGL when it loads). The pipeline camera is always TinyRenderer.
+    renderer: str = "tiny"
     eye_m: tuple[float, float, float] = (1.0, -2.7, 1.75)
     target_m: tuple[float, float, float] = (0.55, -0.3, 1.0)
     fov_y_deg: float = 45.0
@@ -203,7 +205,7 @@ class CaseRunner:
         from demo.video import compose_case_frame, draw_status, overlay_pipeline_view
 
         t = self.world.t
-        scene = self.third_person.render(t).rgb
+        scene = self.third_person.render_rgb()
         if view is None:
             return scene
         rgb, pixels, head_px, gaze_px, intentional, _ = view

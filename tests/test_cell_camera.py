@@ -115,3 +115,10 @@ def test_egl_plugin_refuses_to_load_after_bodies_exist(world):
 
     with pytest.raises(RuntimeError, match="before any body"):
         load_egl_plugin(world.client)
+
+
+def test_colour_only_render_matches_the_full_render(world):
+    frame = world.camera.render(world.t)
+    rgb = world.camera.render_rgb()
+    assert rgb.shape == frame.rgb.shape and rgb.dtype == np.uint8
+    assert np.array_equal(rgb, frame.rgb)
