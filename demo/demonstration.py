@@ -8,6 +8,7 @@ frames) and the summary are written from what the cases recorded.
 from __future__ import annotations
 
 import json
+import multiprocessing
 import time
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, replace
@@ -92,31 +93,26 @@ def compare(out_dir: Path, scenario_names=SCENARIOS, seed: int = 0, train_data: 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
-    case_jobs = [CaseJob(name, safety, out_dir, seed, train_data, video)
-                 for name in scenario_names for safety in (True, False)]
-    case_jobs = [replace(job, progress_position=i) for i, job in enumerate(case_jobs)]
+    case_jobs = [CaseJob(name, safety, out_dir, seed, train_data, video, progress_position=i)
+                 for i, (name, safety) in enumerate((n, s) for n in scenario_names for s in (True, False))]
+    # Fresh interpreters ("spawn"): PyBullet and its renderers do not like being forked.
+    pool = ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn")) if jobs > 1 else None
+    try:
+        run = pool.map if pool else map
+        outcome = list(run(run_one_case, case_jobs))
+        events = {scenario: case_events for scenario, _, _, case_events in outcome}
+        list(run(write_comparison, [out_dir] * len(scenario_names), scenario_names,
+                 [events[name] for name in scenario_names]))
+    finally:
+        if pool:
+            pool.shutdown()
     summary: dict = {name: {} for name in scenario_names}
-    events: dict = {}
-    if jobs <= 1:
-        results = map(run_one_case, case_jobs)
-        outcome = list(results)
-    else:
-        with ProcessPoolExecutor(max_workers=jobs) as pool:
-            outcome = list(pool.map(run_one_case, case_jobs))
-            comparisons = [pool.submit(write_comparison, out_dir, name, next(e for s, _, _, e in outcome if s == name))
-                           for name in scenario_names]
-            for future in comparisons:
-                future.result()
-    for scenario, case, case_summary, case_events in outcome:
+    for scenario, case, case_summary, _ in outcome:
         summary[scenario][case] = case_summary
-        events[scenario] = case_events
-    if jobs <= 1:
-        for name in scenario_names:
-            write_comparison(out_dir, name, events[name])
     for name in scenario_names:
         write_summary(out_dir / name / "summary.json", {name: summary[name]})
     write_summary(out_dir / "summary.json", summary)
-    total_wall = time.perf_counter() - start
+    wall = time.perf_counter() - start
     sim = sum(c["sim_s"] for s in summary.values() for c in s.values())
-    print(f"{sim:.1f} simulated seconds in {total_wall:.1f} s wall ({sim / total_wall:.2f}x real time) -> {out_dir}")
+    print(f"{sim:.1f} simulated seconds in {wall:.1f} s wall ({sim / wall:.2f}x real time) -> {out_dir}")
     return summary
