@@ -68,7 +68,7 @@ class PoseEstimatorConfig:
     pixel_noise_px: float = 1.5
     keypoint_dropout: float = 0.03          # a detectable keypoint missing from a frame
     person_dropout: float = 0.01            # the whole person missed in a frame
-    occluded_detection: float = 0.6         # a hidden keypoint next to a visible one still reported
+    occluded_detection: float = 0.85        # a hidden keypoint next to a visible one still reported
     self_occlusion_margin_m: float = 0.35   # own surface this much in front = hidden by own body
     visible_score: tuple[float, float] = (0.80, 0.08)   # mean, sd
     occluded_score: tuple[float, float] = (0.35, 0.10)
@@ -92,7 +92,7 @@ class GazeEstimatorConfig:
 
     noise_deg_frontal: float = 3.0       # face toward the camera
     noise_deg_profile: float = 10.0      # face at 90 degrees (profile); grows as 1 - cos
-    max_face_angle_deg: float = 110.0    # beyond this the face is not seen: no estimate
+    max_face_angle_deg: float = 125.0    # beyond this too little of the face is seen: no estimate
     gaze_length_px: float = 40.0         # |HG| as reported (only its direction matters)
     ray_length_m: float = 0.3            # G is projected from this far along the line of sight
 

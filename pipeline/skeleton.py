@@ -86,16 +86,28 @@ class SkeletonCheck:
     limbs: tuple[tuple[str, str, str, float, float], ...] = ADULT_LIMBS
     min_measured_limbs: int = 3
     min_fraction_in_range: float = 0.7
+    # Only limbs whose two keypoints the estimator is confident about are measured: a guessed
+    # (occluded) keypoint lifted through the depth lands on whatever is in front of it (the
+    # table, the robot), which says nothing about the person's size.
+    min_score: float = 0.5
 
 
 def limb_lengths(skeleton: Skeleton, check: SkeletonCheck | None = None) -> dict[str, float]:
-    """3D lengths (m) of the checked limbs whose two keypoints are detected."""
+    """3D lengths (m) of the checked limbs whose two keypoints are detected.
+
+    The limbs with both keypoints at ``check.min_score`` or more, when there are at least
+    ``check.min_measured_limbs`` of them; otherwise every detected limb (a person pressed
+    against the robot may show few confident limbs, and must not vanish for it).
+    """
     check = check or SkeletonCheck()
-    lengths = {}
+    confident, detected = {}, {}
     for name, a, b, _, _ in check.limbs:
         if skeleton.detected(a) and skeleton.detected(b):
-            lengths[name] = float(np.linalg.norm(skeleton.point(a) - skeleton.point(b)))
-    return lengths
+            length = float(np.linalg.norm(skeleton.point(a) - skeleton.point(b)))
+            detected[name] = length
+            if min(skeleton.scores[KEYPOINT_INDEX[a]], skeleton.scores[KEYPOINT_INDEX[b]]) >= check.min_score:
+                confident[name] = length
+    return confident if len(confident) >= check.min_measured_limbs else detected
 
 
 def is_plausible(skeleton: Skeleton, check: SkeletonCheck | None = None) -> bool:

@@ -1,7 +1,7 @@
 """`phri-demo dataset`: synthetic training data from randomized simulated episodes.
 
     phri-demo dataset --episodes N --seconds 20 --seed S --jobs J --out FILE.csv
-                      [--physics-hz 250] [--pipeline-hz 4] [--no-progress]
+                      [--physics-hz 400] [--pipeline-hz 4] [--no-progress]
 
 Writes FILE.csv (the paper's layout), FILE.sidecar.csv (episode, time, ground truth, build,
 activity), FILE.scaling.json, FILE.full.npz and FILE.recipe.json; see demo/dataset_gen.py.
@@ -14,12 +14,14 @@ from pathlib import Path
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument("--episodes", type=int, default=38, help="number of episodes (default 38)")
+    parser.add_argument("--episodes", type=int, default=60,
+                        help="number of episodes (default 60: about 3000 usable frames, the paper's size)")
     parser.add_argument("--seconds", type=float, default=20.0, help="length of each episode in s (default 20)")
     parser.add_argument("--seed", type=int, default=0, help="dataset seed (default 0)")
     parser.add_argument("--jobs", type=int, default=1, help="episodes simulated in parallel (processes, default 1)")
-    parser.add_argument("--physics-hz", type=float, default=250.0,
-                        help="physics rate for generation (default 250; the demo runs at 1000)")
+    parser.add_argument("--physics-hz", type=float, default=400.0,
+                        help="physics rate for generation (default 400: the stiff arm is unstable at 300 and "
+                             "below; the demo runs at 1000)")
     parser.add_argument("--pipeline-hz", type=float, default=4.0,
                         help="pipeline frames per second (default 4, the paper's rate)")
     parser.add_argument("--out", type=Path, required=True, help="dataset CSV to write (NAME.csv)")
@@ -41,6 +43,8 @@ def run(args) -> int:
     print(f"left out {s.dropped_touch + s.dropped_free} of {s.simulated_frames} simulated frames whose features "
           f"perception could not give ({s.dropped_touch} during a touch)")
     print(f"scaling: {s.scaling.to_dict()}")
+    if s.script_warnings:
+        print(f"{s.script_warnings} script warnings (reaches the person could not complete from where they stood)")
     print(f"{s.wall_s:.1f} s wall with {args.jobs} job(s); {s.simulated_frames / s.episode_cpu_s:.1f} simulated "
           f"frames per second per core")
     return 0
