@@ -32,9 +32,11 @@ class VideoConfig:
     fps: float = 30.0
     width_px: int = 640
     height_px: int = 480
-    # "tiny" (TinyRenderer, CPU, as fast as EGL on llvmpipe for colour-only frames), "egl" (fail
-    # if it cannot load) or "auto" (EGL when it loads). The pipeline camera is always TinyRenderer.
-    renderer: str = "tiny"
+    # "auto": the EGL plugin when it loads (on a CPU, llvmpipe draws this view in about 32 ms
+    # against TinyRenderer's 57), else TinyRenderer; "egl" (fail if it cannot load); "tiny".
+    # Only the video uses it: the pipeline camera always renders with TinyRenderer, so what the
+    # robot perceives, and every number in summary.json, does not depend on the machine.
+    renderer: str = "auto"
     eye_m: tuple[float, float, float] = (1.0, -2.7, 1.75)
     target_m: tuple[float, float, float] = (0.55, -0.3, 1.0)
     fov_y_deg: float = 45.0

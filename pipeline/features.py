@@ -15,8 +15,9 @@ gets", values beyond the training maxima clipped to 1):
 Fail-safe: every value the reduced vector needs must be finite, or that feature is NaN and the
 frame is invalid (the runtime then counts it as unintentional). During a touch both hands must
 be detected (the hidden one might be the one touching), and the gaze and all ungated POIs must be
-known. Frames without touch need no hands (gating makes d' = 1). The frame after an invalid
-one has unknown speeds, so it is invalid too.
+known. Frames without touch need no hands (gating makes d' = 1). Speeds are taken against the
+last frame whose d' and alpha' were known, over the real time since then, so one lost frame
+does not also cost the next.
 """
 from __future__ import annotations
 
@@ -196,7 +197,8 @@ class FeatureExtractor:
         self.reset()
 
     def reset(self) -> None:
-        self._prev_t: float | None = None
+        self._last_t: float | None = None  # the previous frame, for the time check
+        self._prev_t: float | None = None  # the last frame with d' and alpha' known, for speeds
         self._prev_d = self._prev_alpha = math.nan
         self._prev_d_full = self._prev_alpha_full = None
         self._n_sensors: int | None = None
@@ -207,10 +209,10 @@ class FeatureExtractor:
         if not math.isfinite(t):
             raise ValueError(f"Observation.t must be finite, got {t}")
         dt = None
+        if self._last_t is not None and not t > self._last_t:
+            raise ValueError(f"Observation.t must increase: {t} after {self._last_t}")
         if self._prev_t is not None:
             dt = t - self._prev_t
-            if not dt > 0:
-                raise ValueError(f"Observation.t must increase: {t} after {self._prev_t}")
         touch = obs.touch
         if self._n_sensors is None:
             self._n_sensors = touch.size
@@ -253,7 +255,11 @@ class FeatureExtractor:
         full = None
         if cfg.compute_full:
             full = self._full_vector(touched, touch_known, used, dist_m, np.array(angles), dt)
-        self._prev_t, self._prev_d, self._prev_alpha = t, d, alpha
+        if math.isfinite(d) and math.isfinite(alpha):
+            self._prev_t, self._prev_d, self._prev_alpha = t, d, alpha
+            if full is not None:
+                self._prev_d_full, self._prev_alpha_full = self._d_full, self._alpha_full
+        self._last_t = t
         return FrameFeatures(t, np.array((gamma, d, d_dot, alpha, alpha_dot)), d_m, alpha_rad, full)
 
     def _gaze_angles(self, obs: Observation, left_on: bool, right_on: bool) -> list[float]:
@@ -290,5 +296,5 @@ class FeatureExtractor:
             d_dot_full = backward_speed(d_full, self._prev_d_full, dt, s.d_max_m, s.d_dot_max_mps)
             alpha_dot_full = backward_speed(alpha_full, self._prev_alpha_full, dt, s.alpha_max_rad,
                                             s.alpha_dot_max_radps)
-        self._prev_d_full, self._prev_alpha_full = d_full, alpha_full
+        self._d_full, self._alpha_full = d_full, alpha_full  # kept by update() if the frame is valid
         return np.concatenate((gamma_vec, d_full.ravel(), d_dot_full.ravel(), alpha_full, alpha_dot_full))

@@ -83,6 +83,15 @@ def test_speeds_use_the_real_time_between_frames():
         assert f.alpha_dot == pytest.approx(min(1.0, (ALPHA_LEFT - 0.25) * math.pi / (dt * math.pi)))
 
 
+def test_a_lost_frame_does_not_cost_the_next_one():
+    moved = np.array([0.0, 0.0, 0.5])  # left hand to s0: 0.25 m -> 0.5 m, d' 0.125 -> 0.25
+    first, lost, after = features(frame(0.0, [0]), frame(0.25, [0], left=np.full(3, np.nan)),
+                                  frame(0.5, [0], left=moved, left_hand=(200.0, 200.0)))
+    assert first.valid and not lost.valid
+    # against the last valid frame, 0.5 s earlier: |0.25 - 0.125| * 2 m / (0.5 s * 1 m/s)
+    assert after.valid and after.d_dot == pytest.approx(0.5)
+
+
 def test_first_frame_has_zero_speed_and_gating_jump_saturates():
     first, second = features(frame(0.0), frame(0.5, [0]))
     assert first.d_dot == 0.0 and first.alpha_dot == 0.0

@@ -23,7 +23,7 @@ def script(seed: int) -> Script:
             .at(2.4).look_at("workpiece").guide("right", velocity=ALONG, duration=9.0).mark("C")
             .at(3.1).glance("tool_tip", duration=0.35)
             .at(10.1).glance("tool_tip", duration=0.35)
-            .at(11.5).look_away("left").guide("right", toward="workpiece", speed=0.05, duration=4.0).mark("D")
+            .at(11.5).look_away(1.0).guide("right", toward="workpiece", speed=0.05, duration=4.0).mark("D")
             .at(15.5).look_at("workpiece").mark("E")
             .at(15.6).guide("right", velocity=LIFT, duration=2.5)
             .at(18.5).release("right")
