@@ -32,11 +32,12 @@ class VideoConfig:
     fps: float = 30.0
     width_px: int = 640
     height_px: int = 480
-    # "auto": the EGL plugin when it loads (on a CPU, llvmpipe draws this view in about 32 ms
-    # against TinyRenderer's 57), else TinyRenderer; "egl" (fail if it cannot load); "tiny".
-    # Only the video uses it: the pipeline camera always renders with TinyRenderer, so what the
-    # robot perceives, and every number in summary.json, does not depend on the machine.
-    renderer: str = "auto"
+    # "tiny" (TinyRenderer), "egl" (fail if the plugin cannot load) or "auto" (EGL when it
+    # loads). EGL draws this view in about 32 ms on a CPU (llvmpipe) against TinyRenderer's 57,
+    # but once loaded the plugin renders *every* camera of the client, the pipeline's included,
+    # so what the robot perceives (and summary.json) would differ from a run without video.
+    # The default keeps every run on TinyRenderer: same seed, same numbers, video or not.
+    renderer: str = "tiny"
     eye_m: tuple[float, float, float] = (1.0, -2.7, 1.75)
     target_m: tuple[float, float, float] = (0.55, -0.3, 1.0)
     fov_y_deg: float = 45.0

@@ -37,7 +37,7 @@ class WorldConfig:
     camera_width: int = 320
     camera_height: int = 240
     use_egl: bool = False  # the pipeline camera renders with EGL (else TinyRenderer)
-    video_egl: bool = False  # load EGL for other cameras (the demo's video) only
+    video_egl: bool = False  # load EGL for the video camera (it then renders every camera: see VideoConfig)
     connection_mode: str = "direct"  # "direct" (headless) or "gui" (PyBullet's window, one per process)
     gravity_m_s2: float = 9.81
     self_collision: bool = True
