@@ -46,7 +46,8 @@ from pathlib import Path
 import numpy as np
 
 from demo.random_episodes import EpisodeConfig, EpisodePlan, plan_episode
-from pipeline.datasets import CSV_COLUMNS, Dataset, Sidecar, format_number, scaling_path, write_dataset
+from pipeline.datasets import (CSV_COLUMNS, Dataset, Sidecar, companion_path, format_number, scaling_path,
+                               write_dataset)
 from pipeline.features import FeatureConfig, FeatureExtractor
 from pipeline.observation import Observation
 from pipeline.scaling import FeatureScaling
@@ -218,15 +219,11 @@ def csv_lines(rows: EpisodeRows) -> list[str]:
 
 
 def full_npz_path(csv_path: str | Path) -> Path:
-    path = Path(csv_path)
-    stem = path.name[: -len(".csv")] if path.name.endswith(".csv") else path.name
-    return path.with_name(stem + ".full.npz")
+    return companion_path(csv_path, ".full.npz")
 
 
 def recipe_path(csv_path: str | Path) -> Path:
-    path = Path(csv_path)
-    stem = path.name[: -len(".csv")] if path.name.endswith(".csv") else path.name
-    return path.with_name(stem + ".recipe.json")
+    return companion_path(csv_path, ".recipe.json")
 
 
 def save_npz_reproducibly(path: str | Path, **arrays: np.ndarray) -> None:

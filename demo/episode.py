@@ -111,7 +111,7 @@ class CaseRunner:
         if want_egl:
             try:
                 return World(replace(world_config, video_egl=True), seed=seed)
-            except (RuntimeError, TypeError):
+            except RuntimeError:  # no EGL here: TinyRenderer
                 if video.renderer == "egl":
                     raise
         return World(world_config, seed=seed)

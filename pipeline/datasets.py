@@ -89,18 +89,21 @@ class Dataset:
         return Dataset(self.X[index], self.y[index], side, self.source)
 
 
-def sidecar_path(csv_path: str | Path) -> Path:
-    """``data.csv`` -> ``data.sidecar.csv``."""
+def companion_path(csv_path: str | Path, suffix: str) -> Path:
+    """A file that travels with a dataset: ``data.csv`` + ``.sidecar.csv`` -> ``data.sidecar.csv``."""
     path = Path(csv_path)
     stem = path.name[: -len(".csv")] if path.name.endswith(".csv") else path.name
-    return path.with_name(stem + ".sidecar.csv")
+    return path.with_name(stem + suffix)
+
+
+def sidecar_path(csv_path: str | Path) -> Path:
+    """``data.csv`` -> ``data.sidecar.csv``."""
+    return companion_path(csv_path, ".sidecar.csv")
 
 
 def scaling_path(csv_path: str | Path) -> Path:
     """``data.csv`` -> ``data.scaling.json``: the feature scaling the data was made with."""
-    path = Path(csv_path)
-    stem = path.name[: -len(".csv")] if path.name.endswith(".csv") else path.name
-    return path.with_name(stem + ".scaling.json")
+    return companion_path(csv_path, ".scaling.json")
 
 
 def sha256_file(path: str | Path) -> str:
@@ -129,20 +132,26 @@ def rows_to_arrays(rows: list[list[str]]) -> tuple[np.ndarray, np.ndarray]:
     return data[:, :-1], data[:, -1].astype(int)
 
 
+def _parse_number(path, text: str, line_no: int, col: int, name: str, binary: bool = False) -> float:
+    """One field as a finite float (0 or 1 when ``binary``), or a DatasetError saying where."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise DatasetError(path, f"not a number: {text!r}", line_no, col, name) from None
+    if not math.isfinite(value):
+        raise DatasetError(path, f"not a finite number: {text!r}", line_no, col, name)
+    if binary and value not in (0.0, 1.0):
+        raise DatasetError(path, f"{name} must be 0 or 1, got {text!r}", line_no, col, name)
+    return value
+
+
 def _check_row(path: Path, line_no: int, row: list[str]) -> None:
     if len(row) != len(CSV_COLUMNS):
         raise DatasetError(path, f"expected {len(CSV_COLUMNS)} comma-separated values "
                            f"({', '.join(CSV_COLUMNS)}), got {len(row)}", line_no)
     for col, text in enumerate(row, start=1):
         name = CSV_COLUMNS[col - 1]
-        try:
-            value = float(text)
-        except ValueError:
-            raise DatasetError(path, f"not a number: {text!r}", line_no, col, name) from None
-        if not math.isfinite(value):
-            raise DatasetError(path, f"not a finite number: {text!r}", line_no, col, name)
-        if name == "label" and value not in (0.0, 1.0):
-            raise DatasetError(path, f"label must be 0 or 1, got {text!r}", line_no, col, name)
+        _parse_number(path, text, line_no, col, name, binary=name == "label")
 
 
 def read_sidecar(path: str | Path, n_rows: int | None = None) -> Sidecar:
@@ -165,16 +174,7 @@ def read_sidecar(path: str | Path, n_rows: int | None = None) -> Sidecar:
         episode.append(row[index["episode"]])
         for name, out in (("t", times), ("ground_truth", truth)):
             col = index[name] + 1
-            text = row[col - 1]
-            try:
-                value = float(text)
-            except ValueError:
-                raise DatasetError(path, f"not a number: {text!r}", line_no, col, name) from None
-            if not math.isfinite(value):
-                raise DatasetError(path, f"not a finite number: {text!r}", line_no, col, name)
-            if name == "ground_truth" and value not in (0.0, 1.0):
-                raise DatasetError(path, f"ground_truth must be 0 or 1, got {text!r}", line_no, col, name)
-            out.append(value)
+            out.append(_parse_number(path, row[col - 1], line_no, col, name, binary=name == "ground_truth"))
     if n_rows is not None and len(times) != n_rows:
         raise DatasetError(path, f"has {len(times)} frames but its dataset has {n_rows}")
     extra = {name: np.array([row[i] for row in lines[1:]], dtype=str)
