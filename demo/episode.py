@@ -38,8 +38,9 @@ class VideoConfig:
     # so what the robot perceives (and summary.json) would differ from a run without video.
     # The default keeps every run on TinyRenderer: same seed, same numbers, video or not.
     renderer: str = "tiny"
-    eye_m: tuple[float, float, float] = (1.0, -2.7, 1.75)
-    target_m: tuple[float, float, float] = (0.55, -0.3, 1.0)
+    eye_m: tuple[float, float, float] = (0.9, -3.6, 1.45)  # from the right, at chest height: the
+    # sky above the cell keeps the inset clear of the user, and little floor keeps TinyRenderer fast
+    target_m: tuple[float, float, float] = (0.4, -0.3, 1.62)
     fov_y_deg: float = 45.0
 
 
