@@ -48,8 +48,10 @@ class ArmGains:
 GAIN_PRESETS: dict[str, ArmGains] = {
     # Stiff: a 60 N push on the wrist moves the drill tip about 1-2 cm (shoulder and elbow springs
     # of 3-6 kN m/rad, whose 50 N m efforts cap a push of about 60 N at 0.8 m).
-    "stiff": ArmGains(kp=(5000.0, 6000.0, 3000.0, 4000.0, 500.0, 500.0, 80.0),
-                      kd=(136.0, 157.0, 84.0, 97.0, 17.0, 17.0, 0.7)),
+    # w2 (the tool's roll, about 0.003 kg m^2) stays soft enough to be stable down to 250 Hz
+    # physics, the rate the training-data generator may use.
+    "stiff": ArmGains(kp=(5000.0, 6000.0, 3000.0, 4000.0, 500.0, 500.0, 30.0),
+                      kd=(136.0, 157.0, 84.0, 97.0, 17.0, 17.0, 0.3)),
     # Compliant: springs 100x softer, zeta ~ 0.7: the user moves the arm with a few newtons.
     "compliant": ArmGains(kp=(15.0, 15.0, 10.0, 10.0, 3.0, 3.0, 1.0),
                           kd=(7.5, 8.0, 5.0, 5.0, 1.3, 1.3, 0.07)),

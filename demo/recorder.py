@@ -21,7 +21,7 @@ import numpy as np
 
 from demo.records import FrameRecord, FramesCsvWriter, read_frames_csv, write_frames_csv
 from demo.timeline_plot import plot_timeline
-from demo.video import CASE_LABELS, VideoWriter, read_video, write_gif, write_side_by_side_video
+from demo.video import CASE_LABELS, VideoWriter, write_side_by_side_video
 
 CASES = ("case1", "case2")  # Case 1: safety stop on; Case 2: safety stop off
 
@@ -114,10 +114,9 @@ def write_scenario_outputs(
     }
     videos = [case_paths(scenario_dir, case).video for case in CASES]
     if records_case2 is not None and all(v.is_file() for v in videos):
-        side_by_side = write_side_by_side_video(videos[0], videos[1], scenario_dir / "side_by_side.mp4", CASE_LABELS)
-        frames, fps = read_video(side_by_side)
-        written["side_by_side_mp4"] = side_by_side
-        written["side_by_side_gif"] = write_gif(
-            frames, scenario_dir / "side_by_side.gif", fps=gif_fps, max_width=gif_max_width, source_fps=fps
-        )
+        gif = scenario_dir / "side_by_side.gif"
+        written["side_by_side_mp4"] = write_side_by_side_video(
+            videos[0], videos[1], scenario_dir / "side_by_side.mp4", CASE_LABELS,
+            gif_path=gif, gif_fps=gif_fps, gif_max_width=gif_max_width)
+        written["side_by_side_gif"] = gif
     return written

@@ -260,27 +260,51 @@ def read_video(path: str | Path) -> tuple[Iterator[np.ndarray], float]:
     return frames(), fps
 
 
-def write_side_by_side_video(
-    case1_path: str | Path,
-    case2_path: str | Path,
-    out_path: str | Path,
-    labels: Sequence[str] = CASE_LABELS,
-) -> Path:
-    """`side_by_side.mp4` from the two cases' videos, at Case 1's frame rate.
+def side_by_side_frames(case1_path: str | Path, case2_path: str | Path,
+                        labels: Sequence[str] = CASE_LABELS) -> tuple[Iterator[np.ndarray], float]:
+    """(frames, fps): the two cases' videos composed frame by frame, at Case 1's frame rate.
 
     If one video is shorter its last frame is held, so both stories play to the end.
     """
     frames_a, fps = read_video(case1_path)
     frames_b, _ = read_video(case2_path)
-    last_a = last_b = None
-    with VideoWriter(out_path, fps) as writer:
+
+    def frames() -> Iterator[np.ndarray]:
+        last_a = last_b = None
         while True:
             a, b = next(frames_a, None), next(frames_b, None)
             if a is None and b is None:
-                break
+                return
             last_a = a if a is not None else last_a
             last_b = b if b is not None else last_b
-            writer.write(compose_side_by_side(last_a, last_b, labels))
+            yield compose_side_by_side(last_a, last_b, labels)
+
+    return frames(), fps
+
+
+def write_side_by_side_video(
+    case1_path: str | Path,
+    case2_path: str | Path,
+    out_path: str | Path,
+    labels: Sequence[str] = CASE_LABELS,
+    gif_path: str | Path | None = None,
+    gif_fps: float = 8.0,
+    gif_max_width: int = 640,
+) -> Path:
+    """`side_by_side.mp4` from the two cases' videos (and, with ``gif_path``, the GIF of it in
+    the same pass, so the videos are decoded once)."""
+    frames, fps = side_by_side_frames(case1_path, case2_path, labels)
+    with VideoWriter(out_path, fps) as writer:
+        def written() -> Iterator[np.ndarray]:
+            for frame in frames:
+                writer.write(frame)
+                yield frame
+
+        if gif_path is None:
+            for _ in written():
+                pass
+        else:
+            write_gif(written(), gif_path, fps=gif_fps, max_width=gif_max_width, source_fps=fps)
     if writer.frames_written == 0:
         raise ValueError(f"no frames in {case1_path} or {case2_path}")
     return Path(out_path)
