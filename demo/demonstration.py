@@ -10,7 +10,8 @@ from __future__ import annotations
 import json
 import multiprocessing
 import time
-from concurrent.futures import ProcessPoolExecutor
+from collections import Counter
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -85,6 +86,26 @@ def write_comparison(out_dir: Path, scenario_name: str, events: dict) -> dict:
     return write_scenario_outputs(scenario_dir, scenario.title, records["case1"], records["case2"], events)
 
 
+def _run_in_parallel(case_jobs: list[CaseJob], out_dir: Path, jobs: int) -> list:
+    """Cases in ``jobs`` processes; each scenario's comparison files as soon as its two cases are
+    done, in one more process, so that the first scenario's encoding overlaps the next cases."""
+    # Fresh interpreters ("spawn"): PyBullet and its renderers do not like being forked.
+    context = multiprocessing.get_context("spawn")
+    remaining = Counter(job.scenario for job in case_jobs)
+    outcome, comparisons = [], []
+    with ProcessPoolExecutor(jobs, mp_context=context) as cases, \
+            ProcessPoolExecutor(1, mp_context=context) as comparing:
+        for future in as_completed([cases.submit(run_one_case, job) for job in case_jobs]):
+            scenario, case, case_summary, events = future.result()
+            outcome.append((scenario, case, case_summary, events))
+            remaining[scenario] -= 1
+            if remaining[scenario] == 0:
+                comparisons.append(comparing.submit(write_comparison, out_dir, scenario, events))
+        for future in comparisons:
+            future.result()
+    return outcome
+
+
 def compare(out_dir: Path, scenario_names=SCENARIOS, seed: int = 0, train_data: str | None = None,
             jobs: int = 2, video: bool = True) -> dict:
     """Every scenario with the safety stop on and off; returns the summary (also summary.json)."""
@@ -95,19 +116,14 @@ def compare(out_dir: Path, scenario_names=SCENARIOS, seed: int = 0, train_data: 
     start = time.perf_counter()
     case_jobs = [CaseJob(name, safety, out_dir, seed, train_data, video, progress_position=i)
                  for i, (name, safety) in enumerate((n, s) for n in scenario_names for s in (True, False))]
-    # Fresh interpreters ("spawn"): PyBullet and its renderers do not like being forked.
-    pool = ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn")) if jobs > 1 else None
-    try:
-        run = pool.map if pool else map
-        outcome = list(run(run_one_case, case_jobs))
-        events = {scenario: case_events for scenario, _, _, case_events in outcome}
-        list(run(write_comparison, [out_dir] * len(scenario_names), scenario_names,
-                 [events[name] for name in scenario_names]))
-    finally:
-        if pool:
-            pool.shutdown()
+    if jobs <= 1:
+        outcome = [run_one_case(job) for job in case_jobs]
+        for name in scenario_names:
+            write_comparison(out_dir, name, next(r[3] for r in outcome if r[0] == name))
+    else:
+        outcome = _run_in_parallel(case_jobs, out_dir, jobs)
     summary: dict = {name: {} for name in scenario_names}
-    for scenario, case, case_summary, _ in outcome:
+    for scenario, case, case_summary, _ in sorted(outcome, key=lambda r: (scenario_names.index(r[0]), r[1])):
         summary[scenario][case] = case_summary
     for name in scenario_names:
         write_summary(out_dir / name / "summary.json", {name: summary[name]})
