@@ -298,9 +298,6 @@ class Avatar:
         pos, orn = p.getBasePositionAndOrientation(self.body_id, physicsClientId=self.client)
         return np.array(pos), rotation_matrix(orn)
 
-    def base_velocity(self) -> np.ndarray:
-        return np.array(p.getBaseVelocity(self.body_id, physicsClientId=self.client)[0])
-
     def link_pose(self, name: str) -> tuple[np.ndarray, np.ndarray]:
         """(position, rotation matrix) of a link frame (the joint centre) in the world."""
         index = self.link_index(name)
@@ -351,11 +348,6 @@ class Avatar:
         rot = quaternion_to_matrix(np.array([orientations[int(i)] for i in links]))
         return pos + np.einsum("nij,nj->ni", rot, self._keypoint_offsets)
 
-    def keypoint_links(self) -> np.ndarray:
-        """(25,) avatar link index that carries each BODY_25 keypoint (-1 = pelvis)."""
-        return self._keypoint_links.copy()
-
-    # ------------------------------------------------------------------ drive
     def reset_pose(self, xy, yaw: float) -> None:
         """Teleport to a standing pose at ``xy``/``yaw``, arms relaxed, head level."""
         position, orientation = self._base_pose(xy, yaw)
@@ -487,9 +479,6 @@ class Avatar:
                                   physicsClientId=self.client)
         return float(states[0][0]), float(states[1][0])
 
-    def head_angle_targets(self) -> tuple[float, float]:
-        return self._hinge_targets[self._index["neck"]], self._hinge_targets[self._index["head"]]
-
     def set_gait(self, phase: float, amplitude: float, apply: bool = True) -> None:
         """Swing the legs: ``phase`` (rad) advances with the distance walked, ``amplitude`` in rad."""
         for side, offset in (("right", 0.0), ("left", math.pi)):
@@ -530,12 +519,6 @@ class Avatar:
             # contact normal points from the second body (other) toward the first (the avatar)
             total -= np.asarray(c[7]) * c[9] + np.asarray(c[11]) * c[10] + np.asarray(c[13]) * c[12]
         return total
-
-    def contacts_with(self, other_body: int) -> list[tuple[str, int]]:
-        """(avatar link name, other link index) pairs in contact after the last physics step."""
-        return [(self.link_name(c[3]), int(c[4]))
-                for c in p.getContactPoints(self.body_id, other_body, physicsClientId=self.client)]
-
 
 def _rotation_between_z_and(direction: np.ndarray, max_angle: float) -> np.ndarray:
     """Quaternion of the smallest rotation taking +z onto ``direction`` (angle capped)."""

@@ -14,13 +14,13 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field, replace
-from pathlib import Path
 from typing import Callable
 
 import numpy as np
 
 from demo.records import FrameRecord, active_event
 from demo.scenarios import Scenario
+from pipeline.perception_input import select_user
 from pipeline.runtime import IntentionEstimate, IntentionRecognizer
 from pipeline.smoothing import MovingWindowSmoother
 
@@ -178,8 +178,8 @@ class CaseRunner:
         frame = world.camera.render(t)
         observation, seen = self.perception.observe(frame)
         estimate: IntentionEstimate = self.recognizer.update(observation)
-        touched = bool(np.max(observation.touch) >= 0.5) if observation.touch.size else False
-        compliant = estimate.intentional if cfg.safety else touched
+        touched = estimate.features.reduced[0] == 1.0  # gamma': a pad reads a touch (NaN: unknown)
+        compliant = estimate.intentional if cfg.safety else bool(touched)
         world.controller.set_mode("compliant" if compliant else "stiff")
         raw_full, intentional_full = self._full_output(estimate)
         ee = world.pois.position("tool_tip")
@@ -227,11 +227,9 @@ class _NeverIntentional:
 
 
 def _user_pixels(seen) -> np.ndarray | None:
-    """The skeleton the pipeline would pick (most keypoints), for drawing."""
-    if not seen.skeletons:
-        return None
-    best = max(seen.skeletons, key=lambda s: (np.count_nonzero(s.scores > 0), float(np.sum(s.scores))))
-    return best.pixels
+    """The pixels of the skeleton the pipeline picked as the user (None: no plausible one)."""
+    user = select_user(seen.skeletons)
+    return None if user is None else user.pixels
 
 
 def _next_multiple(step: int, every: int) -> int:

@@ -4,7 +4,6 @@
     world.step(1000)                 # the human acts from the world's pre-step hook
     human.intent(world.t)            # ground truth, from the script alone
     human.interaction_force()        # (3,) N on the robot: grasp springs + body contacts
-    times, forces = human.force_log()  # the same at every control tick (50 Hz), for plots
 
 Every physics step the hook carries the body's weight, steers the pelvis and applies the
 grasping hands' spring forces (:mod:`demo.hand_force`); every ``control_period_s`` it reads the
@@ -130,8 +129,6 @@ class ScriptedHuman:
         self.avatar.set_head_angles(*self._head_cmd)
         self._reset_head_joints()
         self.contact_force = np.zeros(3)
-        self._log_t: list[float] = []
-        self._log_force: list[np.ndarray] = []
         world.add_pre_step_hook(self._pre_step)
 
     # ------------------------------------------------------------------ public
@@ -150,9 +147,6 @@ class ScriptedHuman:
         """(3,) N the person exerts on the robot: grasp springs plus all body contacts."""
         return self.grasp_force() + self.contact_force
 
-    def force_log(self) -> tuple[np.ndarray, np.ndarray]:
-        """(times (n,), forces (n, 3) N): :meth:`interaction_force` at every control tick."""
-        return np.array(self._log_t), np.array(self._log_force).reshape(-1, 3)
 
     def close(self) -> None:
         """Stop acting (the body stays in the world)."""
@@ -169,8 +163,6 @@ class ScriptedHuman:
 
     def _tick(self, t: float, dt: float) -> None:
         self.contact_force = self.avatar.contact_force_on(self.robot.body_id)
-        self._log_t.append(t)
-        self._log_force.append(self.interaction_force())
         for channel in ("body", "left", "right", "gaze"):
             action = self.script.action_at(channel, t)
             if action is not self._running.get(channel):

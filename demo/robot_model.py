@@ -40,12 +40,19 @@ def resolve_training_csv(path: str | Path | None) -> Path:
     return path
 
 
+def find_scaling(*candidates: Path | None) -> tuple[FeatureScaling, str]:
+    """The first scaling file that exists among ``candidates`` (and where it came from), else the
+    placeholder constants."""
+    for candidate in candidates:
+        if candidate is not None and Path(candidate).is_file():
+            return FeatureScaling.load(candidate), f"file {Path(candidate).name}"
+    return FeatureScaling(), "default constants (not recorded with the data)"
+
+
 def scaling_for(csv_path: Path) -> tuple[FeatureScaling, str]:
-    """The scaling constants recorded beside a CSV, else the default data's, else the defaults."""
-    for candidate in (scaling_path(csv_path), scaling_path(DEFAULT_TRAIN_CSV)):
-        if candidate.is_file():
-            return FeatureScaling.load(candidate), str(candidate.name)
-    return FeatureScaling(), "default constants"
+    """The scaling recorded beside a CSV, else the default data's (the simulated features are
+    computed with those), else the placeholder constants."""
+    return find_scaling(scaling_path(csv_path), scaling_path(DEFAULT_TRAIN_CSV))
 
 
 def train_robot_model(train_csv: str | Path | None = None, model: str = "knn11",

@@ -14,3 +14,13 @@ def wong2023_dir() -> Path:
     if not (root / "datasets").is_dir():
         pytest.skip(f"the paper's data is not at {root} (set PHRI_WONG2023 to its folder)")
     return root
+
+
+@pytest.fixture
+def world():
+    """A fresh simulated cell (pads keep their colour: nothing to redraw), closed after the test."""
+    from demo.world import World, WorldConfig
+
+    w = World(WorldConfig(recolour_pads=False))
+    yield w
+    w.close()

@@ -4,16 +4,8 @@ import pybullet as p
 import pytest
 
 from demo.controller import GAIN_PRESETS, ControllerConfig
-from demo.world import World, WorldConfig
 
 PUSH_N = np.array([0.0, 0.0, -30.0])  # down on the drill tip, toward the workpiece
-
-
-@pytest.fixture
-def world():
-    w = World(WorldConfig(recolour_pads=False))
-    yield w
-    w.close()
 
 
 def _push_tip(force):

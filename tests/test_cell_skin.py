@@ -23,13 +23,6 @@ def _step_to(world: World, t: float) -> None:
     world.step(int(round((t - world.t) / world.dt)))
 
 
-@pytest.fixture
-def world():
-    w = World(WorldConfig(recolour_pads=False))
-    yield w
-    w.close()
-
-
 def test_nothing_touches_the_robot_in_the_ready_pose(world):
     assert world.skin.sense_now().sum() == 0
     assert len(world.skin.sensor_names) == 46

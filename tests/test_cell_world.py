@@ -8,13 +8,6 @@ from demo.workcell import READY_TOOL_TIP_M, WorkcellLayout
 from demo.world import World, WorldConfig
 
 
-@pytest.fixture
-def world():
-    w = World(WorldConfig(recolour_pads=False))
-    yield w
-    w.close()
-
-
 def test_robot_stands_on_the_floor_facing_x(world):
     pos, orn = p.getBasePositionAndOrientation(world.robot.body_id, physicsClientId=world.client)
     assert np.allclose(pos, BASE_POSITION_M) and np.allclose(orn, [0, 0, 0, 1])

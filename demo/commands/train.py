@@ -10,20 +10,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from demo.robot_model import DEFAULT_TRAIN_CSV, resolve_training_csv  # noqa: F401 (re-exported)
+from demo.robot_model import find_scaling, resolve_training_csv
 
 
 def load_scaling(csv_path: Path, scaling_file: Path | None):
-    """(FeatureScaling, where it came from) for a dataset."""
+    """(FeatureScaling, where it came from): ``--scaling``, else the file beside the CSV."""
     from pipeline.datasets import scaling_path
-    from pipeline.scaling import FeatureScaling
 
-    if scaling_file is not None:
-        return FeatureScaling.load(scaling_file), f"file {scaling_file.name}"
-    beside = scaling_path(csv_path)
-    if beside.is_file():
-        return FeatureScaling.load(beside), f"file {beside.name}"
-    return FeatureScaling(), "default constants (not recorded with the data)"
+    return find_scaling(scaling_file, scaling_path(csv_path))
 
 
 def add_arguments(parser) -> None:
