@@ -5,8 +5,10 @@
 Prints real-time factors (simulated seconds per wall-clock second) at 1 kHz with the whole cell
 loaded (Baxter, workcell, skin, impedance control) and camera frames per second with
 TinyRenderer at 320 x 240 and 640 x 480, and with the EGL plugin at 640 x 480 where it loads.
-JSON keys: physics_rtf_1khz, fps_320_tiny, fps_640_tiny, fps_640_egl (null where EGL does not
-load), plus breakdowns.
+JSON keys: physics_rtf_1khz, fps_320_tiny, fps_640_tiny (with the static layer, the default:
+see demo/static_layer.py), fps_320_tiny_no_static_layer, fps_640_tiny_no_static_layer,
+fps_640_egl (null where EGL does not load), plus breakdowns. The empty cell's camera rates
+flatter both renderers: the avatar adds about 4 ms a frame.
 """
 from __future__ import annotations
 
@@ -55,9 +57,11 @@ def skin_refresh_ms(repeats: int = 20) -> float:
         return 1e3 * (time.perf_counter() - start) / repeats
 
 
-def camera_fps(width: int, height: int, frames: int, use_egl: bool = False) -> float | None:
+def camera_fps(width: int, height: int, frames: int, use_egl: bool = False,
+               static_layer: bool = True) -> float | None:
     try:
-        world = World(WorldConfig(camera_width=width, camera_height=height, use_egl=use_egl))
+        world = World(WorldConfig(camera_width=width, camera_height=height, use_egl=use_egl,
+                                  static_layer=static_layer))
     except RuntimeError as exc:
         if not use_egl:
             raise
@@ -89,6 +93,8 @@ def main(argv: list[str] | None = None) -> int:
     results["skin_refresh_all_46_ms"] = skin_refresh_ms()
     results["fps_320_tiny"] = camera_fps(320, 240, args.frames)
     results["fps_640_tiny"] = camera_fps(640, 480, max(5, args.frames // 3))
+    results["fps_320_tiny_no_static_layer"] = camera_fps(320, 240, args.frames, static_layer=False)
+    results["fps_640_tiny_no_static_layer"] = camera_fps(640, 480, max(5, args.frames // 3), static_layer=False)
     results["fps_640_egl"] = camera_fps(640, 480, args.frames, use_egl=True)
 
     for key, value in results.items():

@@ -17,6 +17,7 @@ import os
 import sys
 from dataclasses import dataclass
 
+import cv2
 import numpy as np
 import pybullet as p
 
@@ -137,7 +138,17 @@ class OverheadCamera:
         self._renderer = p.ER_BULLET_HARDWARE_OPENGL if c.use_egl else p.ER_TINY_RENDERER
         self._projection = p.computeProjectionMatrixFOV(c.fov_y_deg, c.width_px / c.height_px,
                                                         c.near_m, c.far_m, physicsClientId=client)
+        self.static_layer = None
+        self._static_image = None  # (generation, RawImage) of the static layer from this pose
         self.set_pose(look_at(c.position_m, c.target_m))
+
+    def use_static_layer(self, layer) -> None:
+        """Render the shapes of ``layer`` (a :class:`demo.static_layer.StaticLayer`) once and
+        only the rest per frame; the images are the same, in about half the time. None: off."""
+        if layer is not None and self.config.use_egl:
+            raise ValueError("the static layer works with TinyRenderer only (this camera uses EGL)")
+        self.static_layer = layer
+        self._static_image = None
 
     def set_pose(self, T_world_camera: np.ndarray) -> None:
         """Place the camera: 4x4 pose of the OpenCV camera frame in the world."""
@@ -149,29 +160,44 @@ class OverheadCamera:
         gl_from_cv = np.diag([1.0, -1.0, -1.0, 1.0])  # OpenGL camera: y up, looking along -z
         view = gl_from_cv @ self._T_camera_world
         self._view = view.T.reshape(-1).tolist()  # column-major, as OpenGL wants it
+        self._static_image = None  # the static layer looks different from here
 
     def render(self, t: float = float("nan")) -> CameraFrame:
         c = self.config
-        _, _, rgba, zbuf, seg = p.getCameraImage(
-            c.width_px, c.height_px, self._view, self._projection, renderer=self._renderer,
-            flags=p.ER_SEGMENTATION_MASK_OBJECT_AND_LINKINDEX, shadow=0, physicsClientId=self.client)
-        rgba = np.asarray(rgba, dtype=np.uint8).reshape(c.height_px, c.width_px, 4)
-        zbuf = np.asarray(zbuf, dtype=np.float64).reshape(c.height_px, c.width_px)
-        seg = np.asarray(seg, dtype=np.int64).reshape(c.height_px, c.width_px)
+        rgba, zbuf, seg = self._render_raw(with_seg=True)
         depth = c.far_m * c.near_m / (c.far_m - (c.far_m - c.near_m) * zbuf)
         background = seg < 0
         seg_body = np.where(background, -1, seg & ((1 << 24) - 1)).astype(np.int32)
         seg_link = np.where(background, -1, (seg >> 24) - 1).astype(np.int32)
-        return CameraFrame(np.ascontiguousarray(rgba[..., :3]), depth.astype(np.float32),
+        return CameraFrame(cv2.cvtColor(rgba, cv2.COLOR_RGBA2RGB), depth.astype(np.float32),
                            seg_body, seg_link, t)
 
     def render_rgb(self) -> np.ndarray:
         """Colour only (H, W, 3) uint8: no segmentation pass, about half the cost of render()."""
+        rgba, _, _ = self._render_raw(with_seg=False)
+        return cv2.cvtColor(rgba, cv2.COLOR_RGBA2RGB)  # a contiguous copy, 50x faster than slicing
+
+    def _render_raw(self, with_seg: bool):
+        """(rgba, zbuf, seg or None) of the whole scene, through the static layer if one is set."""
+        layer = self.static_layer
+        if layer is None:
+            return self._get_camera_image(with_seg)
+        if self._static_image is None or self._static_image[0] != layer.generation:
+            self._static_image = (layer.generation, layer.render_alone(lambda: self._get_camera_image(True)))
+        with layer.static_hidden():
+            moving = self._get_camera_image(with_seg)
+        return layer.merge(moving, self._static_image[1], need_depth=with_seg)
+
+    def _get_camera_image(self, with_seg: bool):
         c = self.config
-        _, _, rgba, _, _ = p.getCameraImage(
+        flags = p.ER_SEGMENTATION_MASK_OBJECT_AND_LINKINDEX if with_seg else p.ER_NO_SEGMENTATION_MASK
+        _, _, rgba, zbuf, seg = p.getCameraImage(
             c.width_px, c.height_px, self._view, self._projection, renderer=self._renderer,
-            flags=p.ER_NO_SEGMENTATION_MASK, shadow=0, physicsClientId=self.client)
-        return np.ascontiguousarray(np.asarray(rgba, dtype=np.uint8).reshape(c.height_px, c.width_px, 4)[..., :3])
+            flags=flags, shadow=0, physicsClientId=self.client)
+        rgba = np.asarray(rgba, dtype=np.uint8).reshape(c.height_px, c.width_px, 4)
+        zbuf = np.asarray(zbuf, dtype=np.float64).reshape(c.height_px, c.width_px)
+        seg = np.asarray(seg, dtype=np.int64).reshape(c.height_px, c.width_px) if with_seg else None
+        return rgba, zbuf, seg
 
     # --- geometry ---------------------------------------------------------------------------
     def project(self, points_world) -> tuple[np.ndarray, np.ndarray]:

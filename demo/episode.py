@@ -125,6 +125,8 @@ class CaseRunner:
             width_px=video.width_px, height_px=video.height_px, fov_y_deg=video.fov_y_deg,
             position_m=video.eye_m, target_m=video.target_m, use_egl=egl), egl_loaded=egl)
         camera.set_pose(look_at(video.eye_m, video.target_m))
+        if not egl:
+            camera.use_static_layer(self.world.static_layer)
         return camera
 
     def set_safety(self, on: bool) -> None:

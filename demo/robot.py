@@ -69,6 +69,15 @@ class Robot:
     def link_names(self) -> list[str]:
         return list(self._link_by_name)
 
+    def links_fixed_to_base(self) -> list[int]:
+        """The base (-1) and every link joined to it through fixed joints only: they never move."""
+        fixed = {-1}
+        for j in range(p.getNumJoints(self.body_id, physicsClientId=self.client)):
+            info = p.getJointInfo(self.body_id, j, physicsClientId=self.client)
+            if info[2] == p.JOINT_FIXED and info[16] in fixed:  # parents come before children
+                fixed.add(j)
+        return sorted(fixed)
+
     def joint_index(self, name: str) -> int:
         try:
             return self._joint_by_name[name]

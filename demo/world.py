@@ -39,6 +39,9 @@ class WorldConfig:
     use_egl: bool = False  # the pipeline camera renders with EGL (else TinyRenderer)
     video_egl: bool = False  # load EGL for the video camera (it then renders every camera: see VideoConfig)
     connection_mode: str = "direct"  # "direct" (headless) or "gui" (PyBullet's window, one per process)
+    # Render what never moves once per camera (same images, about half the cost: see
+    # demo/static_layer.py). Only used headless with TinyRenderer; False renders everything.
+    static_layer: bool = True
     gravity_m_s2: float = 9.81
     self_collision: bool = True
     initial_mode: str = "stiff"
@@ -97,6 +100,8 @@ class World:
         self.skin = TouchSkin(self.robot, TouchSkinConfig(cfg.touch_period_s, cfg.sensing_distance_m,
                                                           recolour_pads=cfg.recolour_pads))
         self.camera = OverheadCamera(self.client, cam_cfg, egl_loaded=cfg.use_egl)
+        self.static_layer = self._make_static_layer() if self._static_layer_applies() else None
+        self.camera.use_static_layer(self.static_layer)
         ctrl_cfg = cfg.controller or ControllerConfig(initial_mode=cfg.initial_mode)
         self.controller = ImpedanceController(self.robot, self.dt, ctrl_cfg)
         self._tool_link = self.robot.link_index(TOOL_LINK)
@@ -176,6 +181,21 @@ class World:
         self.tool_contacts.append(ToolContact(
             t=self.t, depth_m=max(0.0, -deepest[8]), position=np.array(deepest[6]),
             normal_force_n=float(sum(c[9] for c in contacts))))
+
+    def _static_layer_applies(self) -> bool:
+        # a GUI window would show the hidden shapes blink; the EGL plugin renders every camera
+        return self.config.static_layer and self.config.connection_mode == "direct" and not self.video_egl
+
+    def _make_static_layer(self):
+        from .static_layer import StaticLayer
+
+        robot = self.robot
+        pads = {int(link) for link in self.skin.link_indices}  # recoloured when touched
+        held = [(b, -1) for b in (self.bodies.floor, self.bodies.table, self.bodies.workpiece)]
+        shaped = {d[1] for d in p.getVisualShapeData(robot.body_id, physicsClientId=self.client)}
+        held += [(robot.body_id, link) for link in robot.links_fixed_to_base()
+                 if link in shaped and link not in pads]
+        return StaticLayer(self.client, held)
 
     def _check_not_blank(self) -> None:
         if self.camera.config.use_egl:
