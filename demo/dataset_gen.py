@@ -58,15 +58,16 @@ DECIMALS = 9  # as the paper's released files
 @dataclass(frozen=True)
 class GenerationConfig:
     """What to generate. ``physics_hz`` below the world's 1 kHz default makes generation
-    faster. 400 Hz keeps a margin: the stiff arm's lightest joint (left w2) oscillates at
-    300 Hz and below and settles from 325 Hz up; touch statistics match 1 kHz
-    (benchmarks/dataset_speed.py). The defaults are the committed default data's recipe: 60
-    episodes give about the paper's 3000 frames once the frames perception fails on are left out."""
+    faster; 250 Hz is the lowest rate at which the stiff arm stays stable (its lightest joint,
+    w2, has its stiffness capped for that: demo/controller.py), and the touch statistics stay
+    those of 1 kHz (benchmarks/dataset_speed.py). The defaults are the committed default data's
+    recipe: 60 episodes give about the paper's 3000 frames once the frames perception fails on
+    are left out."""
 
     episodes: int = 60
     seconds: float = 20.0
     seed: int = 0
-    physics_hz: float = 400.0
+    physics_hz: float = 250.0
     pipeline_hz: float = 4.0
     episode: EpisodeConfig = field(default_factory=EpisodeConfig)
 

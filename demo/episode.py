@@ -33,10 +33,11 @@ class VideoConfig:
     width_px: int = 640
     height_px: int = 480
     # "tiny" (TinyRenderer), "egl" (fail if the plugin cannot load) or "auto" (EGL when it
-    # loads). EGL draws this view in about 32 ms on a CPU (llvmpipe) against TinyRenderer's 57,
-    # but once loaded the plugin renders *every* camera of the client, the pipeline's included,
-    # so what the robot perceives (and summary.json) would differ from a run without video.
-    # The default keeps every run on TinyRenderer: same seed, same numbers, video or not.
+    # loads). TinyRenderer draws this view in about 17 ms (27 without the static layer of
+    # demo/static_layer.py), EGL on a CPU (llvmpipe) in about 30; and once loaded the plugin
+    # renders *every* camera of the client, the pipeline's included, so what the robot perceives
+    # (and summary.json) would differ from a run without video. The default keeps every run on
+    # TinyRenderer: same seed, same numbers, video or not.
     renderer: str = "tiny"
     eye_m: tuple[float, float, float] = (0.9, -3.6, 1.45)  # from the right, at chest height: the
     # sky above the cell keeps the inset clear of the user, and little floor keeps TinyRenderer fast

@@ -1,7 +1,7 @@
 """`phri-demo dataset`: synthetic training data from randomized simulated episodes.
 
     phri-demo dataset --episodes N --seconds 20 --seed S --jobs J --out FILE.csv
-                      [--physics-hz 400] [--pipeline-hz 4] [--no-progress]
+                      [--physics-hz 250] [--pipeline-hz 4] [--no-progress]
 
 Writes FILE.csv (the paper's layout), FILE.sidecar.csv (episode, time, ground truth, build,
 activity), FILE.scaling.json, FILE.full.npz and FILE.recipe.json; see demo/dataset_gen.py.
@@ -9,6 +9,7 @@ Same arguments (except --jobs), same bytes.
 """
 from __future__ import annotations
 
+import os
 import shlex
 from pathlib import Path
 
@@ -19,9 +20,9 @@ def add_arguments(parser) -> None:
     parser.add_argument("--seconds", type=float, default=20.0, help="length of each episode in s (default 20)")
     parser.add_argument("--seed", type=int, default=0, help="dataset seed (default 0)")
     parser.add_argument("--jobs", type=int, default=1, help="episodes simulated in parallel (processes, default 1)")
-    parser.add_argument("--physics-hz", type=float, default=400.0,
-                        help="physics rate for generation (default 400: the stiff arm is unstable at 300 and "
-                             "below; the demo runs at 1000)")
+    parser.add_argument("--physics-hz", type=float, default=250.0,
+                        help="physics rate for generation (default 250, the lowest at which the stiff arm "
+                             "stays stable; the demo runs at 1000)")
     parser.add_argument("--pipeline-hz", type=float, default=4.0,
                         help="pipeline frames per second (default 4, the paper's rate)")
     parser.add_argument("--out", type=Path, required=True, help="dataset CSV to write (NAME.csv)")
@@ -45,6 +46,8 @@ def run(args) -> int:
     print(f"scaling: {s.scaling.to_dict()}")
     if s.script_warnings:
         print(f"{s.script_warnings} script warnings (reaches the person could not complete from where they stood)")
-    print(f"{s.wall_s:.1f} s wall with {args.jobs} job(s); {s.simulated_frames / s.episode_cpu_s:.1f} simulated "
-          f"frames per second per core")
+    cores = max(1, min(args.jobs, os.cpu_count() or 1))
+    print(f"{s.wall_s:.1f} s wall with {args.jobs} job(s): {s.frames / (s.wall_s * cores):.1f} labelled "
+          f"(written) frames per second per core, {s.simulated_frames / s.episode_cpu_s:.1f} simulated "
+          f"frames per second of episode time")
     return 0
