@@ -2,8 +2,10 @@
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -191,3 +193,59 @@ def test_session_applies_commands_to_the_running_case():
     assert "safety stop off" in shown[-1][2] and "safety stop on" in shown[0][2]
     heads = np.array(heads)
     assert abs(heads[t > 6.0].mean() - heads[(t > 4.0) & (t < 5.0)].mean()) > 0.8  # the head turned away
+
+
+# ------------------------------------------------------------------- the real window, under Xvfb
+def _wait_for(predicate, timeout_s: float, what: str):
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(0.5)
+    raise AssertionError(f"timed out after {timeout_s:.0f} s waiting for {what}")
+
+
+@linux_only
+@pytest.mark.skipif(not (shutil.which("Xvfb") and shutil.which("xdotool")),
+                    reason="needs Xvfb and xdotool (a virtual X server and a way to press its keys)")
+def test_keys_reach_the_gui_window_under_xvfb(tmp_path):
+    """The whole path: PyBullet's window opens, a pressed 't' switches the safety stop off, 'q' quits."""
+    display = _unused_x_display()
+    env = {k: v for k, v in os.environ.items() if k != "WAYLAND_DISPLAY"}
+    env["DISPLAY"] = display
+    xvfb = subprocess.Popen(["Xvfb", display, "-screen", "0", "1280x800x24"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    log = tmp_path / "gui.log"
+    gui = None
+    try:
+        _wait_for(lambda: Path(f"/tmp/.X11-unix/X{display[1:]}").exists(), 20, "Xvfb")
+        with log.open("w") as out:
+            gui = subprocess.Popen([sys.executable, "-m", "demo.cli", "gui", "--no-real-time"], cwd=REPO,
+                                   env=env, stdout=out, stderr=subprocess.STDOUT)
+
+        def window():
+            found = subprocess.run(["xdotool", "search", "--name", "Bullet Physics"], env=env,
+                                   capture_output=True, text=True)
+            return found.stdout.split()[0] if found.stdout.split() else None
+
+        window_id = _wait_for(window, 90, "PyBullet's window")
+        _wait_for(lambda: "keys: t safety stop" in log.read_text(), 90, "the session to start")
+
+        def press(key: str) -> None:
+            # No window manager gives focus under Xvfb: take it, and hold the key long enough
+            # for a frame of the (slow, software-rendered) GUI to see it.
+            subprocess.run(["xdotool", "windowfocus", "--sync", window_id], env=env, check=True, timeout=10)
+            subprocess.run(["xdotool", "keydown", key], env=env, check=True, timeout=10)
+            time.sleep(0.4)
+            subprocess.run(["xdotool", "keyup", key], env=env, check=True, timeout=10)
+
+        press("t")
+        _wait_for(lambda: "safety stop off" in log.read_text(), 60, "'t' to switch the safety stop off")
+        press("q")
+        assert gui.wait(timeout=60) == 0, log.read_text()[-2000:]
+    finally:
+        for process in (gui, xvfb):
+            if process is not None and process.poll() is None:
+                process.kill()
+                process.wait(timeout=10)
