@@ -6,13 +6,17 @@ or change colour, yet a plain render shades them again in every frame (half of a
 overhead frame's 20 ms). A :class:`StaticLayer` renders those shapes alone once per camera,
 then each frame renders the rest with them hidden, and keeps per pixel whichever of the two is
 nearer. With shadows off TinyRenderer shades a pixel from its own triangle alone, so the merge
-is the image one render of everything gives, colour, depth and segmentation alike
-(``tests/test_static_layer.py`` compares them pixel for pixel through a whole scenario).
+is the image one render of everything gives, colour, depth and segmentation alike, except
+where two shapes lie at exactly the same depth: there the winner may differ, as it may between
+two plain renders of one scene (a pixel in a few hundred frames; ``tests/test_static_layer.py``
+compares layered frames with those of an identical world drawn without the layer).
 
 Shapes are hidden by an alpha of 0, which TinyRenderer skips, and restored shape by shape from
 the colours recorded here. Hence the rules: the static shapes must not move or change colour
-(call :meth:`StaticLayer.invalidate` if they do), and the layer is only for TinyRenderer in a
-DIRECT client (a GUI window or the EGL plugin would show the shapes blinking or blend them).
+(call :meth:`StaticLayer.invalidate` after moving one); a link with several shapes gets back
+the colours first recorded, so recolour such a link (the screen, the drill, the avatar's head)
+and it reverts; and the layer is only for TinyRenderer in a DIRECT client (a GUI window or the
+EGL plugin would show the shapes blinking or blend them).
 """
 from __future__ import annotations
 
@@ -46,25 +50,27 @@ class StaticLayer:
         self.generation = 0  # bumped by invalidate(): cameras re-render their cached image
 
     def invalidate(self) -> None:
-        """A static shape moved or changed colour: re-record colours, re-render on next use."""
+        """A static shape moved (or a one-shape static link was recoloured): every camera
+        renders its static image again on next use."""
         for body in {b for b, _, _ in self.static_shapes}:
-            self._record_colours(body, overwrite=True)
+            self._record_colours(body)  # one-shape links are re-read; see _record_colours
         self.generation += 1
 
     @contextlib.contextmanager
     def static_hidden(self) -> Iterator[None]:
         """The static shapes hidden for the duration (the per-frame render of what moves)."""
-        self._set_alpha_zero(self.static_shapes)
-        try:
+        try:  # restore even after a partial hide: restoring a shown shape changes nothing
+            self._set_alpha_zero(self.static_shapes)
             yield
         finally:
             self._restore(self.static_shapes)
 
     def render_alone(self, render: Callable[[], RawImage]) -> RawImage:
         """``render()`` with every other shape of the client hidden: the cached image."""
-        others = [s for s in self._all_shapes() if s not in set(self.static_shapes)]
-        self._set_alpha_zero(others)
+        held = set(self.static_shapes)
+        others = [s for s in self._all_shapes() if s not in held]
         try:
+            self._set_alpha_zero(others)
             return render()
         finally:
             self._restore(others)
@@ -86,29 +92,40 @@ class StaticLayer:
 
     # --- colours ----------------------------------------------------------------------------
     def _all_shapes(self) -> list[_Shape]:
+        bodies = [p.getBodyUniqueId(i, physicsClientId=self.client)
+                  for i in range(p.getNumBodies(physicsClientId=self.client))]
+        present = set(bodies)
+        for key in [k for k in self._colours if k[0] not in present]:  # removed bodies: ids get reused
+            del self._colours[key]
         shapes = []
-        for body in range(p.getNumBodies(physicsClientId=self.client)):
-            body = p.getBodyUniqueId(body, physicsClientId=self.client)
+        for body in bodies:
             shapes.extend(self._record_colours(body))
         return shapes
 
-    def _record_colours(self, body: int, overwrite: bool = False) -> list[_Shape]:
+    def _record_colours(self, body: int) -> list[_Shape]:
         """The body's shapes, recording the colour of each not seen before.
 
         Links with one shape are re-read every time (the skin recolours its pads). A link with
         several shapes keeps the colours first read: PyBullet reports the last colour set on
-        any of them for all of them, so a second reading after a restore would be wrong.
+        any of them for all of them, so a second reading after a restore would be wrong. (A
+        link whose number of shapes changed is a new body on a reused id: read afresh.)
         """
         by_link = defaultdict(list)
         for data in p.getVisualShapeData(body, physicsClientId=self.client):
             by_link[data[1]].append(tuple(data[7]))
         shapes = []
         for link, colours in by_link.items():
+            shrunk = (body, link, len(colours)) in self._colours
+            known = all((body, link, i) in self._colours for i in range(len(colours)))
+            fresh = len(colours) == 1 or shrunk or not known
             for index, rgba in enumerate(colours):
                 key = (body, link, index)
-                if overwrite or len(colours) == 1 or key not in self._colours:
+                if fresh:
                     self._colours[key] = rgba
                 shapes.append(key)
+            if shrunk:
+                for stale in [k for k in self._colours if k[:2] == (body, link) and k[2] >= len(colours)]:
+                    del self._colours[stale]
         return shapes
 
     def _set_alpha_zero(self, shapes: list[_Shape]) -> None:
