@@ -225,6 +225,10 @@ def test_keys_reach_the_gui_window_under_xvfb(tmp_path):
                                    env=env, stdout=out, stderr=subprocess.STDOUT)
 
         def window():
+            if gui.poll() is not None:  # ended before its window showed
+                text = log.read_text()
+                assert "Traceback" not in text, text[-3000:]  # our code failed: a real failure
+                pytest.skip(f"PyBullet's GUI cannot start under Xvfb here (no OpenGL?): {text[-500:]}")
             found = subprocess.run(["xdotool", "search", "--name", "Bullet Physics"], env=env,
                                    capture_output=True, text=True)
             return found.stdout.split()[0] if found.stdout.split() else None
