@@ -165,10 +165,10 @@ class OverheadCamera:
     def render(self, t: float = float("nan")) -> CameraFrame:
         c = self.config
         rgba, zbuf, seg = self._render_raw(with_seg=True)
-        depth = c.far_m * c.near_m / (c.far_m - (c.far_m - c.near_m) * zbuf)
+        depth = c.far_m * c.near_m / (c.far_m - (c.far_m - c.near_m) * zbuf.astype(np.float64))
         background = seg < 0
-        seg_body = np.where(background, -1, seg & ((1 << 24) - 1)).astype(np.int32)
-        seg_link = np.where(background, -1, (seg >> 24) - 1).astype(np.int32)
+        seg_body = np.where(background, np.int32(-1), seg & ((1 << 24) - 1))
+        seg_link = np.where(background, np.int32(-1), (seg >> 24) - 1)
         return CameraFrame(cv2.cvtColor(rgba, cv2.COLOR_RGBA2RGB), depth.astype(np.float32),
                            seg_body, seg_link, t)
 
@@ -195,8 +195,8 @@ class OverheadCamera:
             c.width_px, c.height_px, self._view, self._projection, renderer=self._renderer,
             flags=flags, shadow=0, physicsClientId=self.client)
         rgba = np.asarray(rgba, dtype=np.uint8).reshape(c.height_px, c.width_px, 4)
-        zbuf = np.asarray(zbuf, dtype=np.float64).reshape(c.height_px, c.width_px)
-        seg = np.asarray(seg, dtype=np.int64).reshape(c.height_px, c.width_px) if with_seg else None
+        zbuf = np.asarray(zbuf, dtype=np.float32).reshape(c.height_px, c.width_px)  # as PyBullet gives them
+        seg = np.asarray(seg, dtype=np.int32).reshape(c.height_px, c.width_px) if with_seg else None
         return rgba, zbuf, seg
 
     # --- geometry ---------------------------------------------------------------------------
@@ -221,16 +221,3 @@ class OverheadCamera:
         xy = (uv - self.K[:2, 2]) / np.diag(self.K)[:2] * z[:, None]
         cam = np.column_stack([xy, z])
         return cam @ self.T_world_camera[:3, :3].T + self.T_world_camera[:3, 3]
-
-    def depth_at(self, frame: CameraFrame, pixels) -> np.ndarray:
-        """Depth (N,) at the nearest pixel of each (u, v); NaN outside the image."""
-        uv = np.atleast_2d(np.asarray(pixels, float))
-        out = np.full(len(uv), np.nan)
-        ok = np.all(np.isfinite(uv), axis=1)
-        cols = np.rint(uv[ok, 0]).astype(int)
-        rows = np.rint(uv[ok, 1]).astype(int)
-        inside = (cols >= 0) & (cols < self.width_px) & (rows >= 0) & (rows < self.height_px)
-        vals = np.full(ok.sum(), np.nan)
-        vals[inside] = frame.depth_m[rows[inside], cols[inside]]
-        out[ok] = vals
-        return out

@@ -20,7 +20,6 @@ import numpy as np
 
 from demo.records import FrameRecord, active_event
 from demo.scenarios import Scenario
-from pipeline.perception_input import select_user
 from pipeline.runtime import IntentionEstimate, IntentionRecognizer
 from pipeline.smoothing import MovingWindowSmoother
 
@@ -86,7 +85,6 @@ class CaseRunner:
     def __init__(self, scenario: Scenario, config: CaseConfig, model, full_classifier=None):
         from demo.human import ScriptedHuman
         from demo.perception import Perception
-        from demo.robot_model import make_recognizer
         from demo.world import World, WorldConfig
 
         self.scenario, self.config = scenario, config
@@ -102,7 +100,7 @@ class CaseRunner:
         self.perception = Perception(self.world, self.human.avatar, rng=np.random.default_rng(seeds["perception"]))
         # model=None: no classifier (data generation): every frame's raw output is 0 and the
         # features use placeholder scaling; callers read the raw values from on_frame.
-        self.recognizer = (make_recognizer(model, compute_full=full_classifier is not None) if model is not None
+        self.recognizer = (IntentionRecognizer.from_model(model, compute_full=full_classifier is not None) if model is not None
                            else IntentionRecognizer(_NeverIntentional(), "all", None))
         self.full = full_classifier
         self.full_smoother = MovingWindowSmoother(full_classifier.smoothing) if full_classifier else None
@@ -147,21 +145,23 @@ class CaseRunner:
         n_steps = int(math.ceil(duration * cfg.physics_hz))
         progress = _progress(cfg, self.scenario.name, duration)
         start = time.perf_counter()
-        last_view = None
+        seen, intentional, inset = None, None, None  # what the video's inset shows, drawn once per pipeline frame
         previous_ee = None
         step = 0
         try:
             while step <= n_steps:
                 if step % pipeline_every == 0:
-                    record, estimate, observation, last_view, previous_ee = self._pipeline_frame(
+                    record, estimate, observation, seen, previous_ee = self._pipeline_frame(
                         previous_ee, pipeline_every)
+                    intentional, inset = estimate.intentional, None
                     if recorder is not None:
                         recorder.record_frame(record)
                     if on_frame is not None:
                         on_frame(record, estimate, observation)
                     progress.update(min(world.t, duration) - progress.n)
                 if video_every is not None and step % video_every == 0:
-                    recorder.record_video_frame(self._video_frame(last_view))
+                    inset = inset if inset is not None else _inset(seen, intentional)
+                    recorder.record_video_frame(self._video_frame(inset, intentional))
                 next_stop = min(_next_multiple(step, pipeline_every),
                                 _next_multiple(step, video_every) if video_every else n_steps + 1)
                 next_stop = min(next_stop, n_steps + 1)
@@ -197,8 +197,7 @@ class CaseRunner:
             safety="on" if cfg.safety else "off", ee_x_m=ee[0], ee_y_m=ee[1], ee_z_m=ee[2],
             ee_speed_mps=speed, force_n=float(np.linalg.norm(self.human.interaction_force())),
             event=active_event(self.events, t))
-        view = (frame.rgb, _user_pixels(seen), seen.head_px, seen.gaze_px, estimate.intentional, t)
-        return record, estimate, observation, view, ee
+        return record, estimate, observation, seen, ee
 
     def _full_output(self, estimate: IntentionEstimate):
         if self.full is None or estimate.features.full is None:
@@ -208,16 +207,11 @@ class CaseRunner:
         smoothed = self.full_smoother.update(estimate.t, raw)
         return float(raw), bool(smoothed.intentional)
 
-    def _video_frame(self, view) -> np.ndarray:
-        from demo.video import compose_case_frame, draw_status, overlay_pipeline_view
+    def _video_frame(self, inset: np.ndarray, intentional: bool) -> np.ndarray:
+        from demo.video import compose_case_frame, draw_status
 
         t = self.world.t
-        scene = self.third_person.render_rgb()
-        if view is None:
-            return scene
-        rgb, pixels, head_px, gaze_px, intentional, _ = view
-        inset = overlay_pipeline_view(rgb, pixels, head_px, gaze_px, intentional, t, show_status=False)
-        frame = compose_case_frame(scene, inset)
+        frame = compose_case_frame(self.third_person.render_rgb(), inset)
         return draw_status(frame, intentional, t, active_event(self.events, t))
 
     def close(self) -> None:
@@ -229,10 +223,14 @@ class _NeverIntentional:
         return 0
 
 
-def _user_pixels(seen) -> np.ndarray | None:
-    """The pixels of the skeleton the pipeline picked as the user (None: no plausible one)."""
-    user = select_user(seen.skeletons)
-    return None if user is None else user.pixels
+def _inset(seen, intentional: bool) -> np.ndarray:
+    """The overhead camera's image with what the pipeline saw and decided (the user the
+    pipeline picked, the gaze, the label): the same for every video frame until the next."""
+    from demo.video import overlay_pipeline_view
+
+    pixels = None if seen.user is None else seen.user.pixels
+    return overlay_pipeline_view(seen.camera_frame.rgb, pixels, seen.head_px, seen.gaze_px, intentional,
+                                 seen.t, show_status=False)
 
 
 def _next_multiple(step: int, every: int) -> int:

@@ -17,7 +17,7 @@ Per camera frame, from the rendered RGB-D image and the avatar's true pose:
   head's true line of sight, both projected into the image, with angular noise that grows as
   the face turns away from the camera; no estimate (NaN) when the face is hidden or turned away.
 - **Points of interest**: the world's POIs projected into pixels; the hands' POIs are added by
-  :func:`pipeline.perception_input.build_observation` from the chosen skeleton's wrists.
+  :func:`pipeline.perception_input.observation_for_user` from the chosen skeleton's wrists.
 
 :class:`Perception` ties it together and builds the pipeline's :class:`~pipeline.observation.Observation`
 with the skin's touch values, so simulated and real data enter ``pipeline/`` the same way.
@@ -32,7 +32,7 @@ import numpy as np
 
 from demo.body_builds import DEFAULT_BUILD, BodyDimensions
 from pipeline.observation import NAN2, Observation
-from pipeline.perception_input import build_observation
+from pipeline.perception_input import observation_for_user, select_user
 from pipeline.skeleton import BODY_25, KEYPOINT_INDEX, Skeleton
 
 FACE_KEYPOINTS = tuple(KEYPOINT_INDEX[k] for k in ("nose", "right_eye", "left_eye"))
@@ -130,6 +130,7 @@ class PerceptionFrame:
     poi_px: dict[str, np.ndarray]
     truth: KeypointTruth
     camera_frame: object = None  # demo.camera.CameraFrame, for videos
+    user: Skeleton | None = None  # the plausible skeleton picked as the user (select_user)
 
 
 def median_depth(depth_m: np.ndarray, pixels: np.ndarray) -> np.ndarray:
@@ -314,12 +315,14 @@ class Perception:
         skeletons = self.pose.detect(frame, truth)
         face_seen = bool(np.any(truth.visible[list(FACE_KEYPOINTS)]))
         head_px, gaze_px = self.gaze.estimate(self.avatar.head_centre(), self.avatar.gaze_direction(), face_seen)
-        return PerceptionFrame(t, skeletons, head_px, gaze_px, self.poi_pixels(), truth, frame)
+        return PerceptionFrame(t, skeletons, head_px, gaze_px, self.poi_pixels(), truth, frame,
+                               user=select_user(skeletons))
 
     def observe(self, frame=None) -> tuple[Observation, PerceptionFrame]:
-        """This instant's pipeline observation (and what perception saw to make it)."""
+        """This instant's pipeline observation (and what perception saw to make it; its
+        ``user`` is the skeleton the observation's hands come from)."""
         seen = self.perceive(frame)
         skin = self.world.skin
-        observation = build_observation(seen.t, skin.values(), skin.sensor_positions(), seen.skeletons,
-                                        seen.head_px, seen.gaze_px, seen.poi_px)
+        observation = observation_for_user(seen.t, skin.values(), skin.sensor_positions(), seen.user,
+                                           seen.head_px, seen.gaze_px, seen.poi_px)
         return observation, seen

@@ -14,10 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from pipeline.datasets import read_dataset, scaling_path, sha256_file
-from pipeline.feature_sets import FeatureSet
 from pipeline.knn import FastKNN
 from pipeline.model_io import TrainedModel, train_model
-from pipeline.runtime import IntentionRecognizer
 from pipeline.scaling import FeatureScaling
 from pipeline.smoothing import SmoothingConfig
 
@@ -79,8 +77,3 @@ class FullFeatureClassifier:
             X, y = data["X"], data["y"].astype(int)
         return cls(FastKNN(11).fit(X, y), smoothing or SmoothingConfig())
 
-
-def make_recognizer(model: TrainedModel, compute_full: bool = False,
-                    smoothing: SmoothingConfig | None = None) -> IntentionRecognizer:
-    fs = model.feature_set if isinstance(model.feature_set, FeatureSet) else FeatureSet.parse(model.feature_set)
-    return IntentionRecognizer(model.classifier, fs, model.scaling, smoothing=smoothing, compute_full=compute_full)

@@ -32,13 +32,26 @@ def build_observation(
     poi_px: Mapping[str, np.ndarray] | None = None,
     check: SkeletonCheck | None = None,
 ) -> Observation:
-    """One pipeline frame.
+    """One pipeline frame, the user picked among ``skeletons`` by :func:`select_user`.
 
     ``poi_px`` holds the scene's points of interest (tool, screen, ...); the hand POIs
     ``left_hand`` / ``right_hand`` are added from the user's wrist pixels (NaN when a wrist is
     not detected or there is no plausible skeleton, and then the 3D hand is NaN too).
     """
-    user = select_user(skeletons, check)
+    return observation_for_user(t, touch, sensor_positions, select_user(skeletons, check), head_px, gaze_px,
+                                poi_px)
+
+
+def observation_for_user(
+    t: float,
+    touch,
+    sensor_positions,
+    user: Skeleton | None,
+    head_px=NAN2,
+    gaze_px=NAN2,
+    poi_px: Mapping[str, np.ndarray] | None = None,
+) -> Observation:
+    """:func:`build_observation` for a user already picked (None: no plausible skeleton)."""
     hands = {"left_wrist": NAN3, "right_wrist": NAN3}
     hand_px = {"left_wrist": NAN2, "right_wrist": NAN2}
     if user is not None:

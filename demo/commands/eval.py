@@ -25,7 +25,7 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
-    from demo.commands.train import resolve_training_csv
+    from demo.robot_model import resolve_training_csv
     from pipeline.datasets import read_dataset
     from pipeline.evaluation import confusion, cross_validated_predictions, paper_shuffle_order
     from pipeline.feature_sets import FeatureSet
@@ -33,11 +33,11 @@ def run(args) -> int:
 
     features = FeatureSet.parse(args.features)
     train_path = resolve_training_csv(args.train)
-    train = read_dataset(train_path)
+    train = read_dataset(train_path, sidecar=None if args.grouped else False)  # episodes: grouped folds only
     if args.test is not None:
         if args.grouped:
             raise ValueError("--grouped applies to cross-validation; leave out --test to use it")
-        test = read_dataset(args.test)
+        test = read_dataset(args.test, sidecar=False)
         pred = make_pipeline(args.model, features).fit(train.X, train.y).predict(test.X)
         counts, y_true, protocol = confusion(test.y, pred), test.y, f"trained on {train_path.name}, tested on {args.test.name}"
     else:

@@ -10,15 +10,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from demo.robot_model import find_scaling, resolve_training_csv
-
-
-def load_scaling(csv_path: Path, scaling_file: Path | None):
-    """(FeatureScaling, where it came from): ``--scaling``, else the file beside the CSV."""
-    from pipeline.datasets import scaling_path
-
-    return find_scaling(scaling_file, scaling_path(csv_path))
-
 
 def add_arguments(parser) -> None:
     parser.add_argument("--data", required=True, help="training CSV in the paper's layout, or 'default'")
@@ -31,12 +22,14 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
-    from pipeline.datasets import read_dataset, sha256_file
+    from demo.robot_model import find_scaling, resolve_training_csv
+    from pipeline.datasets import read_dataset, scaling_path, sha256_file
     from pipeline.model_io import save_model, train_model
 
     path = resolve_training_csv(args.data)
-    dataset = read_dataset(path)
-    scaling, scaling_source = load_scaling(path, args.scaling)
+    dataset = read_dataset(path, sidecar=False)
+    # --scaling, else the file beside the CSV (not the default data's: the model says what it used)
+    scaling, scaling_source = find_scaling(args.scaling, scaling_path(path))
     model = train_model(dataset, args.model, args.features, scaling, scaling_source,
                         data_name=path.name, data_sha256=sha256_file(path))
     save_model(model, args.out)
