@@ -202,6 +202,7 @@ class Avatar:
         self._hinge_targets = {i: 0.0 for i in self._hinges}
         self._balls = [self._index[n] for n in ("right_upper_arm", "right_hand", "left_upper_arm", "left_hand")]
         self._ball_targets = {i: np.array([0.0, 0.0, 0.0, 1.0]) for i in self._balls}
+        self._motor_limits = self._motor_settings()
         self._forearm_dir = {h: np.array([1.0, 0.0, 0.0]) for h in HANDS}  # body frame, for the wrist
         self.reset_pose(xy, yaw)
 
@@ -289,9 +290,6 @@ class Avatar:
             return self._index[name]
         except KeyError:
             raise ValueError(f"avatar has no link {name!r}; links: {self.link_names}") from None
-
-    def link_name(self, index: int) -> str:
-        return self.link_names[int(index) + 1]
 
     def base_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """(position (3,), rotation matrix 3x3) of the pelvis frame in the world."""
@@ -489,26 +487,33 @@ class Avatar:
         if apply:
             self.apply_motors()
 
-    def apply_motors(self) -> None:
-        """Send the current joint targets to the position motors."""
-        c, client = self.config, self.client
+    def _motor_settings(self) -> dict[str, list]:
+        """Torque caps and gains of the motors, in the order apply_motors sends them (fixed)."""
+        c = self.config
         torque = {
             self._index["neck"]: c.neck_max_torque_nm, self._index["head"]: c.neck_max_torque_nm,
             self._index["right_lower_arm"]: c.elbow_max_torque_nm, self._index["left_lower_arm"]: c.elbow_max_torque_nm,
         }
-        hinges = self._hinges
-        p.setJointMotorControlArray(
-            self.body_id, hinges, p.POSITION_CONTROL, targetPositions=[self._hinge_targets[i] for i in hinges],
-            forces=[torque.get(i, c.leg_max_torque_nm) for i in hinges],
-            positionGains=[c.motor_position_gain if i in torque else c.leg_position_gain for i in hinges],
-            physicsClientId=client)
         shoulder = {self._index["right_upper_arm"], self._index["left_upper_arm"]}
-        balls = self._balls
+        return {
+            "hinge_forces": [torque.get(i, c.leg_max_torque_nm) for i in self._hinges],
+            "hinge_gains": [c.motor_position_gain if i in torque else c.leg_position_gain for i in self._hinges],
+            "ball_forces": [[c.shoulder_max_torque_nm if i in shoulder else c.wrist_max_torque_nm] * 3
+                            for i in self._balls],
+            "ball_gains": [c.motor_position_gain] * len(self._balls),
+        }
+
+    def apply_motors(self) -> None:
+        """Send the current joint targets to the position motors."""
+        limits = self._motor_limits
+        p.setJointMotorControlArray(
+            self.body_id, self._hinges, p.POSITION_CONTROL,
+            targetPositions=[self._hinge_targets[i] for i in self._hinges],
+            forces=limits["hinge_forces"], positionGains=limits["hinge_gains"], physicsClientId=self.client)
         p.setJointMotorControlMultiDofArray(
-            self.body_id, balls, p.POSITION_CONTROL,
-            targetPositions=[list(self._ball_targets[i]) for i in balls],
-            forces=[[c.shoulder_max_torque_nm if i in shoulder else c.wrist_max_torque_nm] * 3 for i in balls],
-            positionGains=[c.motor_position_gain] * len(balls), physicsClientId=client)
+            self.body_id, self._balls, p.POSITION_CONTROL,
+            targetPositions=[list(self._ball_targets[i]) for i in self._balls],
+            forces=limits["ball_forces"], positionGains=limits["ball_gains"], physicsClientId=self.client)
 
     # ------------------------------------------------------------------ contacts
     def contact_force_on(self, other_body: int) -> np.ndarray:

@@ -61,7 +61,8 @@ def run_one_case(job: CaseJob) -> tuple[str, str, dict, dict]:
                         progress_position=job.progress_position)
     scenario_dir = Path(job.out_dir) / scenario.name
     scenario_dir.mkdir(parents=True, exist_ok=True)
-    with CaseRecorder.for_case(scenario_dir, config.case_name, video=job.video, video_fps=VideoConfig().fps) as rec:
+    video_fps = config.video.fps if config.video is not None else VideoConfig().fps
+    with CaseRecorder.for_case(scenario_dir, config.case_name, video=job.video, video_fps=video_fps) as rec:
         result = run_case(scenario, config, model, full, recorder=rec)
     summary = summarize(scenario.metrics, result)
     write_summary(scenario_dir / f"{config.case_name}_summary.json", {scenario.name: {config.case_name: summary}})

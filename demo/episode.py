@@ -117,13 +117,12 @@ class CaseRunner:
         return World(world_config, seed=seed)
 
     def _make_third_person_camera(self, video: VideoConfig):
-        from demo.camera import CameraConfig, OverheadCamera, look_at
+        from demo.camera import CameraConfig, OverheadCamera
 
         egl = bool(getattr(self.world, "video_egl", False))
         camera = OverheadCamera(self.world.client, CameraConfig(
             width_px=video.width_px, height_px=video.height_px, fov_y_deg=video.fov_y_deg,
             position_m=video.eye_m, target_m=video.target_m, use_egl=egl), egl_loaded=egl)
-        camera.set_pose(look_at(video.eye_m, video.target_m))
         if not egl:
             camera.use_static_layer(self.world.static_layer)
         return camera

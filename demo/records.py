@@ -12,7 +12,6 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import IO, Iterable, Mapping
 
-import numpy as np
 
 STIFFNESS_MODES = ("compliant", "stiff")
 SAFETY_STATES = ("on", "off")
@@ -71,11 +70,6 @@ class FrameRecord:
             raise ValueError(f"FrameRecord.safety must be one of {SAFETY_STATES}, got {self.safety!r}")
         if not isinstance(self.event, str) or any(c in self.event for c in ",\r\n"):
             raise ValueError(f"FrameRecord.event must be a short label such as 'C', got {self.event!r}")
-
-    @property
-    def ee_position_m(self) -> np.ndarray:
-        """End-effector position (3,) in the world frame (m)."""
-        return np.array([self.ee_x_m, self.ee_y_m, self.ee_z_m])
 
 
 COLUMNS = tuple(f.name for f in fields(FrameRecord))

@@ -41,7 +41,6 @@ class Robot:
         infos = [p.getJointInfo(self.body_id, i, physicsClientId=client) for i in range(n)]
         self._link_by_name = {"base": -1}
         self._link_by_name.update({info[12].decode(): i for i, info in enumerate(infos)})
-        self._joint_by_name = {info[1].decode(): i for i, info in enumerate(infos)}
         self.actuated_joint_indices = np.array(
             [i for i, info in enumerate(infos) if info[2] != p.JOINT_FIXED], dtype=int)
         self.actuated_joint_names = [infos[i][1].decode() for i in self.actuated_joint_indices]
@@ -77,18 +76,6 @@ class Robot:
             if info[2] == p.JOINT_FIXED and info[16] in fixed:  # parents come before children
                 fixed.add(j)
         return sorted(fixed)
-
-    def joint_index(self, name: str) -> int:
-        try:
-            return self._joint_by_name[name]
-        except KeyError:
-            raise KeyError(f"robot has no joint named '{name}'") from None
-
-    def arm_joint_indices(self, side: str) -> np.ndarray:
-        """PyBullet joint indices of one arm's s0..w2."""
-        if side not in ARM_SIDES:
-            raise ValueError(f"arm side must be one of {ARM_SIDES}, got '{side}'")
-        return np.array([self.joint_index(f"{side}_{s}") for s in ARM_JOINT_SUFFIXES], dtype=int)
 
     def dof_slice(self, side: str) -> np.ndarray:
         """Positions of one arm's joints inside the actuated-joint vector (q(), qd())."""

@@ -105,6 +105,12 @@ def _draw_case(axes, records: Sequence[FrameRecord], events: Mapping[str, float]
     ax.set_xlabel("time (s)")
 
 
+def _case_title(records: Sequence[FrameRecord], default_safety: str) -> str:
+    """The column's title from what the records say (a lone Case 2 stays Case 2)."""
+    safety = records[0].safety if records else default_safety
+    return "Case 1: safety stop on" if safety == "on" else "Case 2: safety stop off"
+
+
 def build_timeline_figure(
     records_case1: Sequence[FrameRecord],
     records_case2: Sequence[FrameRecord] | None,
@@ -112,9 +118,9 @@ def build_timeline_figure(
     title: str,
 ) -> Figure:
     """The timeline figure (one column per case, one row per entry of `PANELS`)."""
-    cases = [("Case 1: safety stop on", records_case1)]
+    cases = [(_case_title(records_case1, "on"), records_case1)]
     if records_case2 is not None:
-        cases.append(("Case 2: safety stop off", records_case2))
+        cases.append((_case_title(records_case2, "off"), records_case2))
     n_cols = len(cases)
     fig = Figure(figsize=(6.5 * n_cols, 11.0))
     axes = fig.subplots(

@@ -11,6 +11,8 @@ from dataclasses import dataclass
 import numpy as np
 import pybullet as p
 
+from .robot import ARM_JOINT_SUFFIXES
+
 # Joint angles (rad) in the robot's s0, s1, e0, e1, w0, w1, w2 order. The right arm holds the
 # drill vertical, tip down, at (0.600, -0.380, 0.960) m, 0.12 m above the workpiece. The elbow
 # points out to the side (e0 = 1.67) rather than up, which keeps the forearm out of the overhead
@@ -37,12 +39,6 @@ class Box:
     @property
     def top_z(self) -> float:
         return self.center[2] + self.size[2] / 2
-
-    def corners(self) -> np.ndarray:
-        """(8, 3) world corners."""
-        c, h = np.asarray(self.center), np.asarray(self.size) / 2
-        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
-        return c + signs * h
 
 
 @dataclass(frozen=True)
@@ -120,7 +116,7 @@ def ready_q(actuated_joint_names: list[str]) -> np.ndarray:
     """The ready pose as a vector over the robot's actuated joints (head_pan included)."""
     values = {"head_pan": READY_HEAD_PAN_RAD}
     for side, q in READY_Q.items():
-        for suffix, angle in zip(("s0", "s1", "e0", "e1", "w0", "w1", "w2"), q):
+        for suffix, angle in zip(ARM_JOINT_SUFFIXES, q, strict=True):
             values[f"{side}_{suffix}"] = angle
     missing = [n for n in actuated_joint_names if n not in values]
     if missing:

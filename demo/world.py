@@ -85,8 +85,7 @@ class World:
         self.reset(seed)
 
     def _build(self, cfg: WorldConfig) -> None:
-        cam_cfg = CameraConfig(**{**cfg.camera.__dict__, "width_px": cfg.camera_width,
-                                  "height_px": cfg.camera_height, "use_egl": cfg.use_egl})
+        cam_cfg = replace(cfg.camera, width_px=cfg.camera_width, height_px=cfg.camera_height, use_egl=cfg.use_egl)
         self.video_egl = bool(cfg.use_egl or cfg.video_egl)
         if self.video_egl:
             load_egl_plugin(self.client)  # before any body, or they would render blank
@@ -125,8 +124,7 @@ class World:
         self.step_count = 0
         self.tool_contacts: list[ToolContact] = []
         self.robot.reset_q(self._ready_q)
-        mode = (self.config.controller.initial_mode if self.config.controller else self.config.initial_mode)
-        self.controller.mode = mode
+        self.controller.mode = self.controller.config.initial_mode
         self.controller.reset(self._ready_q)
         self.skin.reset()
         self.skin.update(self.t)  # the right arm's first reading is at t = 0

@@ -48,8 +48,10 @@ class FeatureSet:
         object.__setattr__(self, "features", frozenset(self.features))
 
     @classmethod
-    def parse(cls, text: str) -> FeatureSet:
-        """Parse ``"TS+HP+GA"`` (any order, any case; ``all`` = the five)."""
+    def parse(cls, text: str | FeatureSet) -> FeatureSet:
+        """Parse ``"TS+HP+GA"`` (any order, any case; ``all`` = the five); a FeatureSet is returned as it is."""
+        if isinstance(text, FeatureSet):
+            return text
         if not isinstance(text, str) or not text.strip():
             raise ValueError(f"feature set must be text like 'TS+HP+GA', got {text!r}")
         if text.strip().lower() == "all":

@@ -118,17 +118,12 @@ def gated_distances(distances_m: np.ndarray, active: np.ndarray, d_max_m: float)
     return np.where(active, scale_to_unit(distances_m, d_max_m), 1.0)
 
 
-def hand_gaze_gates(distances_m: np.ndarray, active: np.ndarray | None = None) -> tuple[bool, bool]:
-    """Eq. (3)'s conditions: (alpha_L computed, alpha_R computed).
-
-    Left if some active sensor has d_Lj <= d_Rj, right if some has d_Rj < d_Lj; both when each
-    hand is the closer one to at least one active sensor. ``active=None``: all columns are.
-    """
+def hand_gaze_gates(distances_m: np.ndarray) -> tuple[bool, bool]:
+    """Eq. (3)'s conditions: (alpha_L computed, alpha_R computed), over the sensor columns
+    given (the active ones when gated): left if one has d_Lj <= d_Rj, right if one has
+    d_Rj < d_Lj (both when each hand is the closer one to at least one of them)."""
     d_left, d_right = distances_m
-    left, right = d_left <= d_right, d_right < d_left
-    if active is not None:
-        left, right = left & active, right & active
-    return bool(left.any()), bool(right.any())
+    return bool((d_left <= d_right).any()), bool((d_right < d_left).any())
 
 
 def gaze_angle_rad(head_px, gaze_px, poi_px) -> float:

@@ -42,7 +42,6 @@ class FastKNN(ClassifierMixin, BaseEstimator):
         if not 1 <= k <= X.shape[0]:
             raise ValueError(f"FastKNN: n_neighbors = {k} must be in [1, n_samples = {X.shape[0]}]")
         self.classes_, self._y_index = np.unique(y, return_inverse=True)
-        self._X = X
         self._columns = [np.ascontiguousarray(X[:, j]) for j in range(X.shape[1])]
         self._k = k
         self._tree = KDTree(X, leaf_size=self.leaf_size, metric="euclidean")

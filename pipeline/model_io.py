@@ -21,7 +21,7 @@ import sklearn
 
 from .datasets import Dataset
 from .feature_sets import FeatureSet
-from .models import MODEL_NAMES, make_runtime_classifier
+from .models import MODEL_NAMES, check_model_name, make_runtime_classifier
 from .scaling import FeatureScaling
 
 FORMAT = "phri-intention-model"
@@ -67,9 +67,8 @@ def train_model(
     data_name: str | None = None,
     data_sha256: str | None = None,
 ) -> TrainedModel:
-    if model not in MODEL_NAMES:
-        raise ValueError(f"unknown model {model!r}; choose one of {', '.join(MODEL_NAMES)}")
-    fs = feature_set if isinstance(feature_set, FeatureSet) else FeatureSet.parse(feature_set)
+    check_model_name(model)
+    fs = FeatureSet.parse(feature_set)
     X = fs.select(dataset.X)
     y = dataset.y.astype(int)
     if len(np.unique(y)) < 2:
@@ -139,7 +138,7 @@ def load_model(path: str | Path, feature_set: FeatureSet | str | None = None) ->
     if list(fs.columns) != doc["columns"]:
         fail(f"columns {doc['columns']} do not belong to feature set {fs.name}")
     if feature_set is not None:
-        expected = feature_set if isinstance(feature_set, FeatureSet) else FeatureSet.parse(feature_set)
+        expected = FeatureSet.parse(feature_set)
         if expected != fs:
             fail(f"trained on feature set {fs.name}, but {expected.name} was asked for; "
                  f"train a model with --features {expected.name}")

@@ -14,7 +14,7 @@ from typing import Callable
 import numpy as np
 from sklearn.model_selection import StratifiedKFold
 
-from .datasets import read_rows, read_sidecar, rows_to_arrays, sidecar_path
+from .datasets import read_dataset
 from .evaluation import (
     PAPER_FOLDS, Confusion, McNemarResult, confusion, cross_validated_predictions,
     paper_shuffle_order, pairwise_mcnemar,
@@ -120,12 +120,9 @@ def find_paper_files(data_dir: str | Path) -> dict[int, Path]:
 
 def load_shuffled(path: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     """X, y (and episode groups, if a sidecar exists) in the protocol's shuffled row order."""
-    rows = read_rows(path)
-    order = paper_shuffle_order(len(rows))
-    X, y = rows_to_arrays(rows)
-    side = sidecar_path(path)
-    groups = read_sidecar(side, n_rows=len(rows)).episode[order] if side.is_file() else None
-    return X[order], y[order], groups
+    dataset = read_dataset(path)
+    dataset = dataset.take(paper_shuffle_order(len(dataset)))
+    return dataset.X, dataset.y, dataset.episodes
 
 
 def knn_tie_frames(X: np.ndarray, y: np.ndarray, n_neighbors: int) -> int:

@@ -49,7 +49,7 @@ class IntentionRecognizer:
         smoothing: SmoothingConfig | None = None,
         compute_full: bool = False,
     ):
-        self.feature_set = feature_set if isinstance(feature_set, FeatureSet) else FeatureSet.parse(feature_set)
+        self.feature_set = FeatureSet.parse(feature_set)
         self.classifier = classifier
         config = FeatureConfig(poi_names=tuple(poi_names), gating=self.feature_set.gating,
                                compute_full=compute_full)

@@ -63,3 +63,11 @@ def test_plot_timeline_writes_a_png_of_the_figure_size(tmp_path):
     assert np.std(image[..., :3]) > 10  # something was drawn
     with pytest.raises(ValueError, match="no frame records"):
         plot_timeline([], None, EVENTS, tmp_path / "empty.png", "x")
+
+
+def test_a_lone_case_is_titled_by_its_own_safety_setting():
+    """`phri-demo run --safety off` alone: the one column is Case 2's, and says so."""
+    lone = build_timeline_figure(frames("off"), None, EVENTS, "body collision")
+    assert lone.axes[0].get_title() == "Case 2: safety stop off"
+    pair = build_timeline_figure(frames("on"), frames("off"), EVENTS, "body collision")
+    assert [pair.axes[i].get_title() for i in (0, 1)] == ["Case 1: safety stop on", "Case 2: safety stop off"]

@@ -47,7 +47,6 @@ import xml.etree.ElementTree as ET
 
 HALF_PI = math.pi / 2
 SIDES = ("right", "left")
-ARM_JOINTS = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
 # Link chain after the mount, with the joint that leads to each link.
 ARM_CHAIN = (
     ("s0", "upper_shoulder"), ("s1", "lower_shoulder"), ("e0", "upper_elbow"),
@@ -316,9 +315,9 @@ def body_links(data: dict) -> tuple[list[Link], list[Joint]]:
     return links, joints
 
 
-def _structural(data: dict, name: str, child: str | None = None) -> Joint:
+def _structural(data: dict, name: str) -> Joint:
     j = _joint(data, name)
-    return Joint(name, j["parent"], child or j["child"], tuple(j["origin_xyz"]), tuple(j["origin_rpy"]))
+    return Joint(name, j["parent"], j["child"], tuple(j["origin_xyz"]), tuple(j["origin_rpy"]))
 
 
 def _actuated(data: dict, name: str) -> Joint:
