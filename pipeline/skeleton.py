@@ -35,6 +35,8 @@ class Skeleton:
             if value.shape != shape:
                 raise ValueError(f"Skeleton.{name} must have shape {shape}, got {value.shape}")
             object.__setattr__(self, name, value)
+        # asked for a keypoint at a time, many times per frame by the limb check: once here
+        object.__setattr__(self, "_detected", (self.scores > 0) & np.isfinite(self.points).all(axis=1))
 
     def point(self, name: str) -> np.ndarray:
         return self.points[KEYPOINT_INDEX[name]]
@@ -43,12 +45,12 @@ class Skeleton:
         return self.pixels[KEYPOINT_INDEX[name]]
 
     def detected(self, name: str) -> bool:
-        i = KEYPOINT_INDEX[name]
-        return bool(self.scores[i] > 0 and np.all(np.isfinite(self.points[i])))
+        """Scored above 0 with a finite 3D point."""
+        return bool(self._detected[KEYPOINT_INDEX[name]])
 
     @property
     def n_detected(self) -> int:
-        return int(np.sum((self.scores > 0) & np.isfinite(self.points).all(axis=1)))
+        return int(self._detected.sum())
 
     @property
     def total_score(self) -> float:
