@@ -25,7 +25,7 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from demo.dataset_gen import (GenerationConfig, episode_rows, episode_specs, fit_scaling,  # noqa: E402
+from demo.dataset.generation import (GenerationConfig, episode_rows, episode_specs, fit_scaling,  # noqa: E402
                               record_episode)
 
 

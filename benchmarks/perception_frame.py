@@ -28,10 +28,10 @@ def main(argv=None) -> int:
     parser.add_argument("--json", metavar="FILE", help="also write the figures to this JSON file")
     args = parser.parse_args(argv)
 
-    from demo.human import ScriptedHuman
-    from demo.perception import Perception
+    from demo.human.person import ScriptedHuman
+    from demo.perception.simulated import Perception
     from demo.script import Script
-    from demo.world import World, WorldConfig
+    from demo.cell.world import World, WorldConfig
 
     world = World(WorldConfig(camera_width=args.width, camera_height=args.height, initial_mode="compliant",
                               recolour_pads=False))

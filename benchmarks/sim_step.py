@@ -6,7 +6,7 @@ Prints real-time factors (simulated seconds per wall-clock second) at 1 kHz with
 loaded (Baxter, workcell, skin, impedance control) and camera frames per second with
 TinyRenderer at 320 x 240 and 640 x 480, and with the EGL plugin at 640 x 480 where it loads.
 JSON keys: physics_rtf_1khz, fps_320_tiny, fps_640_tiny (with the static layer, the default:
-see demo/static_layer.py), fps_320_tiny_no_static_layer, fps_640_tiny_no_static_layer,
+see demo/cell/static_layer.py), fps_320_tiny_no_static_layer, fps_640_tiny_no_static_layer,
 fps_640_egl (null where EGL does not load), plus breakdowns. The empty cell's camera rates
 flatter both renderers: the avatar adds about 4 ms a frame.
 """
@@ -21,7 +21,7 @@ from pathlib import Path
 
 import pybullet as p
 
-from demo.world import World, WorldConfig
+from demo.cell.world import World, WorldConfig
 
 
 def physics_rtf(seconds: float, **config) -> float:

@@ -15,7 +15,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
-from demo.episode import CaseConfig, CaseResult, VideoConfig, run_case
+from demo.case import CaseConfig, CaseResult, VideoConfig, run_case
 
 SCENARIOS = ("distracted_guidance", "body_collision")
 
@@ -32,7 +32,7 @@ class CaseJob:
 
 
 def summarize(metrics: str, result: CaseResult) -> dict:
-    from demo import metrics as m
+    from demo.recording import metrics as m
 
     if metrics == "distracted_guidance":
         missing = [k for k in ("D", "E") if k not in result.events]
@@ -50,9 +50,9 @@ def summarize(metrics: str, result: CaseResult) -> dict:
 def run_one_case(job: CaseJob) -> tuple[str, str, dict, dict]:
     """Run a case into ``out_dir/<scenario>/``; returns (scenario, case, summary, events)."""
     from demo import scenarios
-    from demo.metrics import write_summary
-    from demo.recorder import CaseRecorder
-    from demo.robot_model import FullFeatureClassifier, train_robot_model
+    from demo.recording.metrics import write_summary
+    from demo.recording.recorder import CaseRecorder
+    from demo.classifier import FullFeatureClassifier, train_robot_model
 
     scenario = scenarios.load(job.scenario)
     model = train_robot_model(job.train_data)
@@ -73,8 +73,8 @@ def run_one_case(job: CaseJob) -> tuple[str, str, dict, dict]:
 def write_comparison(out_dir: Path, scenario_name: str, events: dict) -> dict:
     """The files that compare a scenario's two cases, from what they recorded."""
     from demo import scenarios
-    from demo.recorder import case_paths, write_scenario_outputs
-    from demo.records import read_frames_csv
+    from demo.recording.recorder import case_paths, write_scenario_outputs
+    from demo.recording.records import read_frames_csv
 
     scenario = scenarios.load(scenario_name)
     scenario_dir = Path(out_dir) / scenario_name
@@ -110,7 +110,7 @@ def _run_in_parallel(case_jobs: list[CaseJob], out_dir: Path, jobs: int) -> list
 def compare(out_dir: Path, scenario_names=SCENARIOS, seed: int = 0, train_data: str | None = None,
             jobs: int = 2, video: bool = True) -> dict:
     """Every scenario with the safety stop on and off; returns the summary (also summary.json)."""
-    from demo.metrics import write_summary
+    from demo.recording.metrics import write_summary
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)

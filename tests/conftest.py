@@ -19,7 +19,7 @@ def wong2023_dir() -> Path:
 @pytest.fixture
 def world():
     """A fresh simulated cell (pads keep their colour: nothing to redraw), closed after the test."""
-    from demo.world import World, WorldConfig
+    from demo.cell.world import World, WorldConfig
 
     w = World(WorldConfig(recolour_pads=False))
     yield w

@@ -4,7 +4,7 @@
                       [--physics-hz 250] [--pipeline-hz 4] [--no-progress]
 
 Writes FILE.csv (the paper's layout), FILE.sidecar.csv (episode, time, ground truth, build,
-activity), FILE.scaling.json, FILE.full.npz and FILE.recipe.json; see demo/dataset_gen.py.
+activity), FILE.scaling.json, FILE.full.npz and FILE.recipe.json; see demo/dataset/generation.py.
 Same arguments (except --jobs), same bytes.
 """
 from __future__ import annotations
@@ -30,7 +30,7 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
-    from demo.dataset_gen import GenerationConfig, generate_dataset
+    from demo.dataset.generation import GenerationConfig, generate_dataset
 
     config = GenerationConfig(episodes=args.episodes, seconds=args.seconds, seed=args.seed,
                               physics_hz=args.physics_hz, pipeline_hz=args.pipeline_hz)

@@ -25,7 +25,7 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
-    from demo.robot_model import resolve_training_csv
+    from demo.classifier import resolve_training_csv
     from pipeline.datasets import read_dataset
     from pipeline.evaluation import confusion, cross_validated_predictions, paper_shuffle_order
     from pipeline.feature_sets import FeatureSet

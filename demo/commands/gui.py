@@ -3,7 +3,7 @@
     phri-demo gui [--safety on|off] [--seed N] [--train-data CSV] [--pipeline-hz HZ]
 
 Keys t (safety stop), h (look away / look back), b (bump), q (quit); see
-:mod:`demo.interactive`. Without a display it says why on stderr and exits with status 2.
+:mod:`demo.gui.interactive`. Without a display it says why on stderr and exits with status 2.
 """
 from __future__ import annotations
 
@@ -23,13 +23,13 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
-    from demo.interactive import GuiConfig, GuiUnavailable, check_display, run_gui
+    from demo.gui.interactive import GuiConfig, GuiUnavailable, check_display, run_gui
 
     if not args.pipeline_hz > 0:
         raise ValueError(f"--pipeline-hz must be > 0, got {args.pipeline_hz}")
     try:
         check_display()  # before training: fail in a blink, not after the model is built
-        from demo.robot_model import train_robot_model
+        from demo.classifier import train_robot_model
 
         model = train_robot_model(args.train_data)
         run_gui(model, GuiConfig(safety=args.safety == "on", seed=args.seed, pipeline_hz=args.pipeline_hz,

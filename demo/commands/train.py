@@ -22,7 +22,7 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
-    from demo.robot_model import find_scaling, resolve_training_csv
+    from demo.classifier import find_scaling, resolve_training_csv
     from pipeline.datasets import read_dataset, scaling_path, sha256_file
     from pipeline.model_io import save_model, train_model
 

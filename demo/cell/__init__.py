@@ -1,0 +1,1 @@
+"""The simulated cell: world, Baxter and its controller, touch skin, camera, workcell."""

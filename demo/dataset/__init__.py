@@ -1,0 +1,1 @@
+"""Synthetic training data: randomized episode plans and their parallel generation."""

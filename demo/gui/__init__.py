@@ -1,0 +1,1 @@
+"""The interactive PyBullet window (`phri-demo gui`)."""

@@ -1,0 +1,1 @@
+"""Simulated perception: keypoints through the rendered depth, gaze, observations."""

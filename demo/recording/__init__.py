@@ -1,0 +1,1 @@
+"""What a case leaves behind: frame records, CSV, videos, timeline plots, metrics."""
