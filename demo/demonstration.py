@@ -15,7 +15,9 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
-from demo.case import CaseConfig, CaseResult, VideoConfig, run_case
+from demo.case import CaseConfig, CaseResult, run_case
+from demo.recording.case_video import VideoConfig
+from demo.safety import CASE_STEMS, CASES, Case
 
 SCENARIOS = ("distracted_guidance", "body_collision")
 
@@ -23,7 +25,7 @@ SCENARIOS = ("distracted_guidance", "body_collision")
 @dataclass(frozen=True)
 class CaseJob:
     scenario: str
-    safety: bool
+    case: Case
     out_dir: Path
     seed: int = 0
     train_data: str | None = None
@@ -57,17 +59,17 @@ def run_one_case(job: CaseJob) -> tuple[str, str, dict, dict]:
     scenario = scenarios.load(job.scenario)
     model = train_robot_model(job.train_data)
     full = FullFeatureClassifier.load() if job.train_data is None else None
-    config = CaseConfig(safety=job.safety, seed=job.seed, video=VideoConfig() if job.video else None,
+    config = CaseConfig(case=job.case, seed=job.seed, video=VideoConfig() if job.video else None,
                         progress_position=job.progress_position)
     scenario_dir = Path(job.out_dir) / scenario.name
     scenario_dir.mkdir(parents=True, exist_ok=True)
-    video_fps = config.video.fps if config.video is not None else VideoConfig().fps
-    with CaseRecorder.for_case(scenario_dir, config.case_name, video=job.video, video_fps=video_fps) as rec:
+    stem = job.case.file_stem
+    with CaseRecorder.for_case(scenario_dir, job.case, video=config.video) as rec:
         result = run_case(scenario, config, model, full, recorder=rec)
     summary = summarize(scenario.metrics, result)
-    write_summary(scenario_dir / f"{config.case_name}_summary.json", {scenario.name: {config.case_name: summary}})
-    (scenario_dir / f"{config.case_name}_events.json").write_text(json.dumps(result.events, indent=2) + "\n")
-    return scenario.name, config.case_name, summary, result.events
+    write_summary(scenario_dir / f"{stem}_summary.json", {scenario.name: {stem: summary}})
+    (scenario_dir / f"{stem}_events.json").write_text(json.dumps(result.events, indent=2) + "\n")
+    return scenario.name, stem, summary, result.events
 
 
 def write_comparison(out_dir: Path, scenario_name: str, events: dict) -> dict:
@@ -79,12 +81,13 @@ def write_comparison(out_dir: Path, scenario_name: str, events: dict) -> dict:
     scenario = scenarios.load(scenario_name)
     scenario_dir = Path(out_dir) / scenario_name
     records = {}
-    for case in ("case1", "case2"):
-        path = case_paths(scenario_dir, case).frames_csv
-        records[case] = read_frames_csv(path) if path.is_file() else None
-    if records["case1"] is None:
-        records["case1"], records["case2"] = records["case2"], None
-    return write_scenario_outputs(scenario_dir, scenario.title, records["case1"], records["case2"], events)
+    for stem in CASE_STEMS:
+        path = case_paths(scenario_dir, stem).frames_csv
+        records[stem] = read_frames_csv(path) if path.is_file() else None
+    first, second = (records[stem] for stem in CASE_STEMS)
+    if first is None:  # a lone Case 2 takes the first column
+        first, second = second, None
+    return write_scenario_outputs(scenario_dir, scenario.title, first, second, events)
 
 
 def _run_in_parallel(case_jobs: list[CaseJob], out_dir: Path, jobs: int) -> list:
@@ -115,8 +118,8 @@ def compare(out_dir: Path, scenario_names=SCENARIOS, seed: int = 0, train_data: 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
-    case_jobs = [CaseJob(name, safety, out_dir, seed, train_data, video, progress_position=i)
-                 for i, (name, safety) in enumerate((n, s) for n in scenario_names for s in (True, False))]
+    case_jobs = [CaseJob(name, case, out_dir, seed, train_data, video, progress_position=i)
+                 for i, (name, case) in enumerate((n, c) for n in scenario_names for c in CASES)]
     if jobs <= 1:
         outcome = [run_one_case(job) for job in case_jobs]
         for name in scenario_names:

@@ -1,6 +1,6 @@
 """The simulated cell: one PyBullet client with Baxter, its skin, the workcell and the camera.
 
-    world = World(WorldConfig(), seed=0)
+    world = World(WorldConfig())
     world.add_pre_step_hook(avatar.drive)     # called before every physics step
     world.step(250)                           # 0.25 s at 1 kHz
     frame = world.camera.render(world.t)
@@ -37,7 +37,8 @@ class WorldConfig:
     camera_width: int = 320
     camera_height: int = 240
     use_egl: bool = False  # the pipeline camera renders with EGL (else TinyRenderer)
-    video_egl: bool = False  # load EGL for the video camera (it then renders every camera: see VideoConfig)
+    load_egl: bool = False  # load the EGL plugin for the video (it then renders every camera: see
+    # demo.recording.case_video.VideoConfig); World.egl_loaded says whether it is loaded
     connection_mode: str = "direct"  # "direct" (headless) or "gui" (PyBullet's window, one per process)
     # Render what never moves once per camera (same images, about half the cost: see
     # demo/cell/static_layer.py). Only used headless with TinyRenderer; False renders everything.
@@ -71,7 +72,7 @@ class ToolContact:
 class World:
     """Baxter, touch skin, workcell, overhead camera and impedance control in one PyBullet client."""
 
-    def __init__(self, config: WorldConfig | None = None, seed: int = 0):
+    def __init__(self, config: WorldConfig | None = None):
         self.config = config or WorldConfig()
         cfg = self.config
         self.client = p.connect(p.GUI if cfg.connection_mode == "gui" else p.DIRECT)
@@ -82,12 +83,12 @@ class World:
         except Exception:
             p.disconnect(self.client)
             raise
-        self.reset(seed)
+        self.reset()
 
     def _build(self, cfg: WorldConfig) -> None:
         cam_cfg = replace(cfg.camera, width_px=cfg.camera_width, height_px=cfg.camera_height, use_egl=cfg.use_egl)
-        self.video_egl = bool(cfg.use_egl or cfg.video_egl)
-        if self.video_egl:
+        self.egl_loaded = bool(cfg.use_egl or cfg.load_egl)
+        if self.egl_loaded:
             load_egl_plugin(self.client)  # before any body, or they would render blank
         self.dt = 1.0 / cfg.physics_hz
         p.setTimeStep(self.dt, physicsClientId=self.client)
@@ -111,15 +112,14 @@ class World:
         workpiece_top = np.array([wp.center[0], wp.center[1], wp.top_z])
         self.pois.register("workpiece", lambda: workpiece_top.copy())
         self._hooks: list[Callable[[World], None]] = []
-        if self.video_egl:
+        if self.egl_loaded:
             self._check_not_blank()
 
     # --- Gymnasium-like surface ---------------------------------------------------------------
-    def reset(self, seed: int | None = None) -> None:
+    def reset(self) -> None:
         """Robot back to the ready pose at rest, clocks and records cleared. Bodies added by
-        others (the avatar) and the pre-step hooks stay."""
-        if seed is not None:
-            self.rng = np.random.default_rng(seed)
+        others (the avatar) and the pre-step hooks stay. The world itself draws nothing random:
+        the noise lives in the sensors and perception, each with its own generator."""
         self.t = 0.0
         self.step_count = 0
         self.tool_contacts: list[ToolContact] = []
@@ -182,7 +182,7 @@ class World:
 
     def _static_layer_applies(self) -> bool:
         # a GUI window would show the hidden shapes blink; the EGL plugin renders every camera
-        return self.config.static_layer and self.config.connection_mode == "direct" and not self.video_egl
+        return self.config.static_layer and self.config.connection_mode == "direct" and not self.egl_loaded
 
     def _make_static_layer(self):
         from .static_layer import StaticLayer

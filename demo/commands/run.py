@@ -6,10 +6,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from demo.safety import SAFETY_SWITCHES, Case
+
 
 def add_arguments(parser) -> None:
     parser.add_argument("scenario", help="scenario module in demo/scenarios (e.g. distracted_guidance)")
-    parser.add_argument("--safety", choices=("on", "off"), required=True,
+    parser.add_argument("--safety", choices=SAFETY_SWITCHES, required=True,
                         help="on = Case 1 (intention recognition gates compliance), off = Case 2")
     parser.add_argument("--out", type=Path, required=True, help="output folder")
     parser.add_argument("--seed", type=int, default=0)
@@ -25,7 +27,7 @@ def run(args) -> int:
     from demo.demonstration import CaseJob, run_one_case, write_comparison
 
     scenarios.load(args.scenario)
-    name, case, summary, events = run_one_case(CaseJob(args.scenario, args.safety == "on", args.out, args.seed,
+    name, case, summary, events = run_one_case(CaseJob(args.scenario, Case.from_switch(args.safety), args.out, args.seed,
                                                        args.train_data, video=not args.no_video))
     write_comparison(args.out, name, events)
     print(json.dumps({name: {case: summary}}, indent=2, default=str))

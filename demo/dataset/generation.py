@@ -4,7 +4,7 @@
     summary = generate_dataset(config, "data.csv", jobs=2)
 
 Each episode (:mod:`demo.dataset.planner`) runs in its own world through
-:class:`demo.case.CaseRunner` with the safety stop off (the arm is compliant whenever a pad
+:class:`demo.env.CellEnv` with the safety stop off (the arm is compliant whenever a pad
 reads a touch, like the paper's users guiding Baxter freely): rendered camera, keypoints read
 from the depth image, simulated gaze, touch pads with their 0.4 s refresh. Every pipeline
 frame's :class:`~pipeline.observation.Observation` is kept. Then, once all episodes are in:
@@ -137,27 +137,27 @@ class EpisodeRecording:
 
 def record_episode(spec: EpisodeSpec, physics_hz: float, pipeline_hz: float) -> EpisodeRecording:
     """Run one episode through the full perception path and keep its observations."""
-    from demo.case import CaseConfig, CaseRunner
+    from demo.case import CaseConfig
+    from demo.env import CellEnv
+    from demo.safety import Case
 
     observations, truth, activity = [], [], []
-
-    def on_frame(record, estimate, observation) -> None:
-        observations.append(observation)
-        truth.append(bool(record.ground_truth))
-        activity.append(spec.plan.activity(observation.t))
-
     start = time.perf_counter()
     # the scripted person warns of reaches it cannot complete; count them rather than let
     # parallel workers print over the progress bar
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", UserWarning)
-        runner = CaseRunner(spec.plan.scenario(spec.name),
-                            CaseConfig(safety=False, seed=spec.seed, physics_hz=physics_hz, pipeline_hz=pipeline_hz,
-                                       video=None, progress=False), model=None)
-        try:
-            runner.run(on_frame=on_frame)
-        finally:
-            runner.close()
+        config = CaseConfig(case=Case.SAFETY_OFF, seed=spec.seed, physics_hz=physics_hz, pipeline_hz=pipeline_hz,
+                            video=None, progress=False)
+        with CellEnv(spec.plan.scenario(spec.name), config) as env:
+            env.reset()
+            terminated = False
+            while not terminated:
+                _, _, terminated, _, info = env.step()
+                observation = info["observation"]  # the frame this step decided on
+                observations.append(observation)
+                truth.append(bool(info["record"].ground_truth))
+                activity.append(spec.plan.activity(observation.t))
     return EpisodeRecording(spec.name, spec.plan.build, observations, np.array(truth, dtype=bool), activity,
                             time.perf_counter() - start, [str(w.message) for w in caught])
 

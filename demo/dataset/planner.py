@@ -20,7 +20,7 @@ camera's view in front of the robot and doing a few *interactions*, with idle ti
 A plan (:class:`EpisodePlan`) is plain data: the build, the time-stamped :class:`demo.script.Script`
 calls and the interaction segments. ``plan.script(seed)`` builds the script (the seed only
 drives the script's own small jitters), ``plan.scenario(name)`` wraps it for
-:class:`demo.case.CaseRunner`. Everything random comes from the generator given to
+:class:`demo.env.CellEnv`. Everything random comes from the generator given to
 :func:`plan_episode`, so one seed gives one episode.
 
 Attention (the script's ``task_pois``): the tool tip, the workpiece, the screen and the robot

@@ -14,7 +14,7 @@ current time, and on the robot's safety stop:
     q  quit (closing the window or Esc does too)
 
 The intention label ("1 intentional" green / "0 unintentional" red) and a status line are
-redrawn at every pipeline frame. The case itself is :class:`demo.case.CaseRunner`'s, so the
+redrawn at every pipeline frame. The case itself is a :class:`demo.env.CellEnv`, so the
 safety policy and the pipeline are exactly those of the recorded demonstrations.
 
 Why a display check before connecting: on Linux, ``p.connect(p.GUI)`` without a reachable X
@@ -35,6 +35,7 @@ from typing import TYPE_CHECKING, Callable, Mapping
 
 import numpy as np
 
+from demo.safety import Case
 from demo.scenarios import Scenario
 from demo.script import Script
 
@@ -287,9 +288,8 @@ def intention_label(intentional: bool) -> tuple[str, tuple[float, float, float]]
     return ("1 intentional", GREEN) if intentional else ("0 unintentional", RED)
 
 
-def status_line(t: float, safety: bool, stiffness: str, note: str = "") -> str:
-    case = "on (Case 1)" if safety else "off (Case 2)"
-    line = f"t {t:5.1f} s   safety stop {case}   arm {stiffness}"
+def status_line(t: float, case: Case, stiffness: str, note: str = "") -> str:
+    line = f"t {t:5.1f} s   safety stop {case.short_label}   arm {stiffness}"
     return f"{line}   {note}" if note else line
 
 
@@ -384,10 +384,6 @@ def prepare_window(client: int, view: ViewConfig) -> None:
 
 
 # ---------------------------------------------------------------------------------- the session
-class SessionEnded(Exception):
-    """Raised from the frame callback to leave the case runner's loop (quit key, window closed)."""
-
-
 class InteractiveSession:
     """One live case: at every pipeline frame, apply the commands, keep the person going, redraw.
 
@@ -395,42 +391,45 @@ class InteractiveSession:
     status)`` the output; ``real_time`` paces simulated time to the wall clock (never faster).
     """
 
-    def __init__(self, runner, live: LiveGuidance, poll: Callable[[float], list[Command]],
+    def __init__(self, env, live: LiveGuidance, poll: Callable[[float], list[Command]],
                  show: Callable[[bool, str], None] | None = None, real_time: bool = True,
                  log: Callable[[str], None] | None = print):
-        self.runner, self.live, self.poll, self.show = runner, live, poll, show
+        self.env, self.live, self.poll, self.show = env, live, poll, show
         self.real_time, self.log = real_time, log
         self.note = ""
         self.notes: list[tuple[float, str]] = []
         self._clock0: tuple[float, float] | None = None
 
     @property
-    def safety(self) -> bool:
-        return bool(self.runner.config.safety)
+    def case(self) -> Case:
+        return self.env.case
 
     def run(self) -> None:
-        try:
-            self.runner.run(on_frame=self.on_frame)
-        except SessionEnded:
-            pass
-
-    def on_frame(self, record, estimate, observation) -> None:
-        t = record.t
-        for command in self.poll(t):
-            self._handle(command, t)
-        self.live.update(t)
-        if self.show is not None:
-            self.show(bool(record.intentional), status_line(t, self.safety, record.stiffness, self.note))
-        if self.real_time:
-            self._pace(t)
+        """Until the script ends or a quit: at each pipeline frame the commands first (so a
+        toggle acts on this frame's decision), then the env's step."""
+        _, info = self.env.reset()
+        t = info["t"]
+        while True:
+            commands = self.poll(t)
+            if Command.QUIT in commands:
+                return
+            for command in commands:
+                self._handle(command, t)
+            self.live.update(t)
+            _, _, terminated, _, info = self.env.step()
+            record = info["record"]
+            if self.show is not None:
+                self.show(bool(record.intentional), status_line(t, self.case, record.stiffness, self.note))
+            if self.real_time:
+                self._pace(t)
+            if terminated:
+                return
+            t = self.env.world.t
 
     def _handle(self, command: Command, t: float) -> None:
-        if command is Command.QUIT:
-            raise SessionEnded
         if command is Command.TOGGLE_SAFETY:
-            # CaseRunner reads config.safety at every pipeline frame: the next frame obeys it
-            self.runner.set_safety(not self.safety)
-            self.note = "safety stop " + ("on" if self.safety else "off")
+            self.env.set_case(self.case.toggled())
+            self.note = "safety stop " + self.case.switch
         else:
             self.note = self.live.apply(command, t)
         self.notes.append((t, self.note))
@@ -466,7 +465,7 @@ def gui_case_config(config: GuiConfig) -> CaseConfig:
     """The case runner's configuration for a GUI world (no video, no progress bar)."""
     from demo.case import CaseConfig
 
-    return CaseConfig(safety=config.safety, seed=config.seed, pipeline_hz=config.pipeline_hz, video=None,
+    return CaseConfig(case=Case.from_safety_stop(config.safety), seed=config.seed, pipeline_hz=config.pipeline_hz, video=None,
                       progress=False, connection_mode="gui")
 
 
@@ -474,24 +473,24 @@ def run_gui(model, config: GuiConfig | None = None) -> None:
     """Open the window and run the interactive case until quit. Raises GuiUnavailable."""
     import pybullet as p
 
-    from demo.case import CaseRunner
+    from demo.env import CellEnv
 
     config = config or GuiConfig()
     check_display()
     case_config = gui_case_config(config)
     live = LiveGuidance(config.person)
     try:
-        runner = CaseRunner(live.scenario(), case_config, model)
+        env = CellEnv(live.scenario(), case_config, model)
     except ConnectionError as exc:  # p.connect(p.GUI) < 0, e.g. a GUI already open in this process
         raise GuiUnavailable(f"PyBullet's GUI did not connect: {exc}") from None
     try:
-        live.attach(runner.world)
-        client = runner.world.client
+        live.attach(env.world)
+        client = env.world.client
         prepare_window(client, config.view)
         controls = GuiControls(client)
         overlay = GuiOverlay(client, config.view)
         print(KEY_HELP + "   (or the buttons in the window's panel)")
-        session = InteractiveSession(runner, live, controls.poll, overlay.show, real_time=config.real_time)
+        session = InteractiveSession(env, live, controls.poll, overlay.show, real_time=config.real_time)
         try:
             session.run()
         except p.error:
@@ -499,4 +498,4 @@ def run_gui(model, config: GuiConfig | None = None) -> None:
                 raise
             # the window was closed between two frames: a normal end
     finally:
-        runner.close()
+        env.close()

@@ -19,11 +19,11 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
+from demo.recording.case_video import VideoConfig
 from demo.recording.records import FrameRecord, FramesCsvWriter, read_frames_csv, write_frames_csv
 from demo.recording.timeline import plot_timeline
 from demo.recording.video import CASE_LABELS, VideoWriter, write_side_by_side_video
-
-CASES = ("case1", "case2")  # Case 1: safety stop on; Case 2: safety stop off
+from demo.safety import CASE_STEMS, Case
 
 
 @dataclass(frozen=True)
@@ -32,11 +32,10 @@ class CasePaths:
     video: Path
 
 
-def case_paths(scenario_dir: str | Path, case: str) -> CasePaths:
-    if case not in CASES:
-        raise ValueError(f"case must be one of {CASES}, got {case!r}")
+def case_paths(scenario_dir: str | Path, case: Case | str) -> CasePaths:
+    stem = (case if isinstance(case, Case) else Case.from_file_stem(case)).file_stem
     scenario_dir = Path(scenario_dir)
-    return CasePaths(frames_csv=scenario_dir / f"{case}_frames.csv", video=scenario_dir / f"{case}.mp4")
+    return CasePaths(frames_csv=scenario_dir / f"{stem}_frames.csv", video=scenario_dir / f"{stem}.mp4")
 
 
 class CaseRecorder:
@@ -51,9 +50,17 @@ class CaseRecorder:
         self._records: list[FrameRecord] = []
 
     @classmethod
-    def for_case(cls, scenario_dir: str | Path, case: str, video: bool = True, video_fps: float = 30.0) -> CaseRecorder:
+    def for_case(cls, scenario_dir: str | Path, case: Case | str,
+                 video: VideoConfig | None = VideoConfig()) -> CaseRecorder:
+        """The recorder of one case in its scenario folder; ``video`` (None: frames only) sets
+        the video's rate, as it sets the renderer and the camera of the case."""
         paths = case_paths(scenario_dir, case)
-        return cls(paths.frames_csv, paths.video if video else None, video_fps)
+        return cls(paths.frames_csv, paths.video if video is not None else None,
+                   video.fps if video is not None else 30.0)
+
+    @property
+    def records_video(self) -> bool:
+        return self._video is not None
 
     def record_frame(self, record: FrameRecord) -> None:
         if self._records and record.t < self._records[-1].t:
@@ -112,7 +119,7 @@ def write_scenario_outputs(
         "frames_csv": write_frames_csv(scenario_dir / "frames.csv", records),
         "timeline_png": plot_timeline(records_case1, records_case2, events, scenario_dir / "timeline.png", title),
     }
-    videos = [case_paths(scenario_dir, case).video for case in CASES]
+    videos = [case_paths(scenario_dir, stem).video for stem in CASE_STEMS]
     if records_case2 is not None and all(v.is_file() for v in videos):
         gif = scenario_dir / "side_by_side.gif"
         written["side_by_side_mp4"] = write_side_by_side_video(

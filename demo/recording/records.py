@@ -12,9 +12,11 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import IO, Iterable, Mapping
 
+from demo.safety import SAFETY_SWITCHES
+
 
 STIFFNESS_MODES = ("compliant", "stiff")
-SAFETY_STATES = ("on", "off")
+SAFETY_STATES = SAFETY_SWITCHES  # "on" / "off": demo.safety.Case.switch
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,7 @@ import numpy as np
 from matplotlib.figure import Figure  # used without pyplot: Agg rendering, no display, no global state
 from matplotlib.patches import Patch
 
+from demo.safety import Case
 from demo.recording.records import FrameRecord
 
 THRESHOLD = 0.5
@@ -107,8 +108,7 @@ def _draw_case(axes, records: Sequence[FrameRecord], events: Mapping[str, float]
 
 def _case_title(records: Sequence[FrameRecord], default_safety: str) -> str:
     """The column's title from what the records say (a lone Case 2 stays Case 2)."""
-    safety = records[0].safety if records else default_safety
-    return "Case 1: safety stop on" if safety == "on" else "Case 2: safety stop off"
+    return Case.from_switch(records[0].safety if records else default_safety).label
 
 
 def build_timeline_figure(

@@ -57,7 +57,7 @@ def test_reset_returns_to_the_ready_pose_and_clears_records(world):
         "right_tool_tip", [0, 0, -30], w.pois.position("tool_tip")))
     world.step(500)
     assert world.tool_contacts
-    world.reset(seed=1)
+    world.reset()
     assert world.t == 0.0 and world.tool_contacts == []
     assert np.allclose(world.robot.q(), world.ready_q) and world.controller.mode == "stiff"
     assert np.allclose(world.controller.q_desired, world.ready_q)

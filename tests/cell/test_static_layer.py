@@ -79,11 +79,18 @@ def test_layered_frames_match_plain_frames_with_the_avatar_in_contact():
     """Through the body collision (the user walks into the arm), beside a twin run drawn
     without the layer. Where two shapes lie at exactly the same depth TinyRenderer's own choice
     can vary between two renders of one scene, so a pixel or two may differ."""
-    from demo.case import CaseConfig, CaseRunner
+    from demo.case import CaseConfig
+    from demo.env import CellEnv
+    from demo.recording.case_video import CaseVideo, VideoConfig
     from demo.scenarios import load
 
-    runners = [CaseRunner(load("body_collision"), CaseConfig(progress=False), model=None) for _ in range(2)]
+    def video(env):  # the video's camera, frames thrown away
+        return CaseVideo(env.world, VideoConfig(), lambda rgb: None, env.events)
+
+    runners = [CellEnv(load("body_collision"), CaseConfig(progress=False), video=video) for _ in range(2)]
     layered, plain = runners
+    for runner in runners:
+        runner.third_person = runner.video.camera
     try:
         assert layered.third_person.static_layer is layered.world.static_layer is not None
         plain.world.camera.use_static_layer(None)

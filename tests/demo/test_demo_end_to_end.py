@@ -15,14 +15,15 @@ import pytest
 
 from demo import cli
 from demo.demonstration import CaseJob, compare, run_one_case
+from demo.safety import CASES, Case
 from demo.recording.records import read_frames_csv
 
 
 @pytest.fixture(scope="module")
 def guidance(tmp_path_factory):
     out = tmp_path_factory.mktemp("guidance")
-    return {case: run_one_case(CaseJob("distracted_guidance", safety, out, video=False))[2]
-            for case, safety in (("case1", True), ("case2", False))}
+    return {case.file_stem: run_one_case(CaseJob("distracted_guidance", case, out, video=False))[2]
+            for case in CASES}
 
 
 def test_case2_hits_the_workpiece_and_case1_does_not(guidance):
@@ -46,7 +47,7 @@ def test_smoothing_hides_the_gaze_switches(guidance):
 
 
 def test_body_collision_is_never_intentional_and_the_stiff_arm_holds(tmp_path):
-    _, case, summary, _ = run_one_case(CaseJob("body_collision", True, tmp_path, video=False))
+    _, case, summary, _ = run_one_case(CaseJob("body_collision", Case.SAFETY_ON, tmp_path, video=False))
     assert case == "case1"
     assert summary["intentional_frames_smoothed"] == 0
     assert summary["ee_deviation_m"] <= 0.03

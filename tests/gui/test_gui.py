@@ -155,7 +155,7 @@ def test_gui_case_config_asks_for_a_gui_world_or_says_what_is_missing():
 
     if "connection_mode" in {f.name for f in fields(CaseConfig)}:
         config = gui_case_config(GuiConfig(safety=False, seed=3))
-        assert config.connection_mode == "gui" and config.video is None and not config.safety
+        assert config.connection_mode == "gui" and config.video is None and not config.case.safety_stop
     else:
         with pytest.raises(GuiUnavailable, match="connection_mode"):
             gui_case_config(GuiConfig())
@@ -164,32 +164,34 @@ def test_gui_case_config_asks_for_a_gui_world_or_says_what_is_missing():
 # ----------------------------------------------------------------------------------- headless session
 def test_session_applies_commands_to_the_running_case():
     """The GUI's loop on a headless (p.DIRECT) case: the commands reach the physics and the policy."""
-    from demo.case import CaseConfig, CaseRunner
+    from demo.case import CaseConfig
+    from demo.env import CellEnv
 
     live = LiveGuidance()
-    runner = CaseRunner(live.scenario(), CaseConfig(safety=True, video=None, progress=False), None)
+    env = CellEnv(live.scenario(), CaseConfig(video=None, progress=False))
     plan = {3.5: Command.TOGGLE_SAFETY, 5.0: Command.TOGGLE_ATTENTION, 6.3: Command.QUIT}
-    shown, heads = [], []
+    shown, heads, polled = [], [], [0.0]
 
     def poll(t):
+        polled[0] = t
         return [c for at, c in plan.items() if abs(at - t) < 0.05]
 
-    def show(intentional, status):
-        shown.append((runner.world.t, intentional, status, runner.world.controller.mode))
-        heads.append(runner.human.avatar.head_angles()[0])
+    def show(intentional, status):  # after the frame polled at polled[0]
+        shown.append((polled[0], intentional, status, env.world.controller.mode))
+        heads.append(env.human.avatar.head_angles()[0])
 
     try:
-        live.attach(runner.world)
-        session = InteractiveSession(runner, live, poll, show, real_time=False, log=None)
+        live.attach(env.world)
+        session = InteractiveSession(env, live, poll, show, real_time=False, log=None)
         session.run()
-        assert runner.world.t == pytest.approx(6.3, abs=0.01)  # quit ended the case's loop
+        assert env.world.t == pytest.approx(6.3, abs=0.01)  # quit ended the case's loop
     finally:
-        runner.close()
+        env.close()
     t = np.array([s[0] for s in shown])
     mode = np.array([s[3] for s in shown])
     # no classifier (never intentional): stiff with the stop on, compliant on the grasp with it off
     assert np.all(mode[(t > 2.5) & (t < 3.5)] == "stiff")
-    assert np.all(mode[(t > 3.65) & (t < 6.3)] == "compliant")
+    assert np.all(mode[(t > 3.45) & (t < 6.3)] == "compliant")  # the toggle acts on its own frame
     assert "safety stop off" in shown[-1][2] and "safety stop on" in shown[0][2]
     heads = np.array(heads)
     assert abs(heads[t > 6.0].mean() - heads[(t > 4.0) & (t < 5.0)].mean()) > 0.8  # the head turned away

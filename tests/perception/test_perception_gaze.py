@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from demo.human.person import ScriptedHuman
-from demo.perception.simulated import GazeEstimatorConfig, Perception, SimulatedGazeEstimator
+from demo.perception.gaze import GazeEstimatorConfig, SimulatedGazeEstimator
+from demo.perception.simulated import Perception
 from demo.script import Script
 from demo.cell.world import World, WorldConfig
 from pipeline.features import FeatureExtractor, FrameFeatures, gaze_angle_rad

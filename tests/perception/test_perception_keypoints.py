@@ -8,8 +8,8 @@ import pybullet as p
 import pytest
 
 from demo.human.person import ScriptedHuman
-from demo.perception.simulated import (Perception, PerceptionConfig, PoseEstimatorConfig, limb_hops_to_visible,
-                             median_depth)
+from demo.perception.pose import PoseEstimatorConfig, limb_hops_to_visible, median_depth
+from demo.perception.simulated import Perception, PerceptionConfig
 from demo.script import Script
 from demo.cell.world import World, WorldConfig
 from pipeline.perception_input import build_observation, select_user

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
+from demo.recording.case_video import VideoConfig
 from demo.recording.records import FrameRecord, read_frames_csv, record_to_row
 from demo.recording.recorder import CaseRecorder, case_paths, merge_frames_csv, write_scenario_outputs
 from demo.recording.video import read_video
@@ -19,7 +20,7 @@ def frame(t, safety):
 
 
 def record_case(scenario_dir, case, safety, n_frames=6, n_video=9):
-    with CaseRecorder.for_case(scenario_dir, case, video_fps=15) as recorder:
+    with CaseRecorder.for_case(scenario_dir, case, video=VideoConfig(fps=15)) as recorder:
         for k in range(n_frames):
             recorder.record_frame(frame(0.25 * k, safety))
             # the CSV is complete up to the last recorded frame while the run goes on

@@ -3,10 +3,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from demo.recording.video import (
-    VideoWriter, compose_case_frame, compose_side_by_side, overlay_pipeline_view, read_video,
-    write_gif, write_side_by_side_video, write_video,
-)
+from demo.recording.overlays import compose_case_frame, compose_side_by_side, overlay_pipeline_view
+from demo.recording.video import VideoWriter, read_video, write_gif, write_side_by_side_video, write_video
 
 
 def moving_square(n, h=48, w=64, colour=(200, 40, 40)):
