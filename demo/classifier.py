@@ -18,6 +18,7 @@ from pipeline.knn import FastKNN
 from pipeline.model_io import TrainedModel, train_model
 from pipeline.scaling import FeatureScaling
 from pipeline.smoothing import SmoothingConfig
+from pipeline.errors import MissingInputError
 
 DATA_DIR = Path(__file__).resolve().parent / "data"
 DEFAULT_TRAIN_CSV = DATA_DIR / "default_train.csv"
@@ -28,13 +29,13 @@ def resolve_training_csv(path: str | Path | None) -> Path:
     """``None`` or ``"default"`` -> the committed synthetic data; anything else must exist."""
     if path is None or str(path) == "default":
         if not DEFAULT_TRAIN_CSV.is_file():
-            raise FileNotFoundError(
+            raise MissingInputError(
                 f"the default synthetic training data {DEFAULT_TRAIN_CSV} is missing; regenerate it with "
                 "the recipe in demo/data/README.md (`phri-demo dataset ...`) or pass a CSV path")
         return DEFAULT_TRAIN_CSV
     path = Path(path)
     if not path.is_file():
-        raise FileNotFoundError(f"dataset file not found: {path}")
+        raise MissingInputError(f"dataset file not found: {path}")
     return path
 
 

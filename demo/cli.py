@@ -10,6 +10,8 @@ import argparse
 import importlib
 import sys
 
+from pipeline.errors import USER_ERRORS
+
 SUBCOMMANDS = {
     "compare": "Run both scenarios with the safety stop on and off (the default command).",
     "run": "Run one scenario in one case.",
@@ -48,7 +50,7 @@ def main(argv: list[str] | None = None) -> int:
     module = importlib.import_module(f"demo.commands.{args.command}")
     try:
         return int(module.run(args) or 0)
-    except (ValueError, FileNotFoundError) as exc:  # user errors: one clear line, no traceback
+    except USER_ERRORS as exc:  # the user's mistakes: one clear line; anything else is a bug and keeps its traceback
         print(f"phri-demo {args.command}: error: {exc}", file=sys.stderr)
         return 2
 

@@ -15,7 +15,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
-from demo.case import CaseConfig, CaseResult, run_case
+from demo.case import CaseConfig, run_case
 from demo.recording.case_video import VideoConfig
 from demo.safety import CASE_STEMS, CASES, Case
 
@@ -31,22 +31,6 @@ class CaseJob:
     train_data: str | None = None
     video: bool = True
     progress_position: int = 0
-
-
-def summarize(metrics: str, result: CaseResult) -> dict:
-    from demo.recording import metrics as m
-
-    if metrics == "distracted_guidance":
-        missing = [k for k in ("D", "E") if k not in result.events]
-        if missing:
-            raise ValueError(f"scenario {result.scenario}: its script needs marks D and E, missing {missing}")
-        return m.distracted_guidance_summary(
-            result.records, distraction_onset_s=result.events["D"], attention_return_s=result.events["E"],
-            tool_contacts=result.tool_contacts, wall_s=result.wall_s, sim_s=result.sim_s)
-    if metrics == "body_collision":
-        return m.body_collision_summary(result.records, wall_s=result.wall_s, sim_s=result.sim_s)
-    return {"frame_accuracy": m.frame_accuracy(result.records), "n_frames": len(result.records),
-            "wall_s": result.wall_s, "sim_s": result.sim_s}
 
 
 def run_one_case(job: CaseJob) -> tuple[str, str, dict, dict]:
@@ -66,7 +50,7 @@ def run_one_case(job: CaseJob) -> tuple[str, str, dict, dict]:
     stem = job.case.file_stem
     with CaseRecorder.for_case(scenario_dir, job.case, video=config.video) as rec:
         result = run_case(scenario, config, model, full, recorder=rec)
-    summary = summarize(scenario.metrics, result)
+    summary = scenario.metrics(result)
     write_summary(scenario_dir / f"{stem}_summary.json", {scenario.name: {stem: summary}})
     (scenario_dir / f"{stem}_events.json").write_text(json.dumps(result.events, indent=2) + "\n")
     return scenario.name, stem, summary, result.events

@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from .feature_sets import DATASET_COLUMNS
+from .errors import InputError, MissingInputError
 
 CSV_COLUMNS = DATASET_COLUMNS + ("label",)
 SIDECAR_COLUMNS = ("episode", "t", "ground_truth")
@@ -65,9 +66,9 @@ class Dataset:
         X = np.asarray(self.X, dtype=float)
         y = np.asarray(self.y).astype(int).reshape(-1)
         if X.ndim != 2 or X.shape[1] != len(DATASET_COLUMNS) or X.shape[0] != y.size:
-            raise ValueError(f"Dataset: X must be (n, {len(DATASET_COLUMNS)}) and y (n,), got {X.shape}, {y.shape}")
+            raise InputError(f"Dataset: X must be (n, {len(DATASET_COLUMNS)}) and y (n,), got {X.shape}, {y.shape}")
         if self.sidecar is not None and self.sidecar.t.size != y.size:
-            raise ValueError(f"Dataset: sidecar has {self.sidecar.t.size} frames, data {y.size}")
+            raise InputError(f"Dataset: sidecar has {self.sidecar.t.size} frames, data {y.size}")
         object.__setattr__(self, "X", X)
         object.__setattr__(self, "y", y)
 
@@ -114,7 +115,7 @@ def read_rows(path: str | Path) -> list[list[str]]:
     """The data lines of a paper-layout CSV, as text, in file order, each checked."""
     path = Path(path)
     if not path.is_file():
-        raise FileNotFoundError(f"dataset file not found: {path}")
+        raise MissingInputError(f"dataset file not found: {path}")
     rows = []
     with path.open(newline="") as f:
         for line_no, row in enumerate(csv.reader(f), start=1):
@@ -190,7 +191,7 @@ def read_dataset(path: str | Path, sidecar: bool | None = None) -> Dataset:
     side = None
     if sidecar or (sidecar is None and side_path.is_file()):
         if not side_path.is_file():
-            raise FileNotFoundError(f"sidecar file not found: {side_path}")
+            raise MissingInputError(f"sidecar file not found: {side_path}")
         side = read_sidecar(side_path, n_rows=y.size)
     return Dataset(X, y, side, str(path))
 
@@ -199,7 +200,7 @@ def format_number(value: float) -> str:
     """Shortest text that reads back to the same float; integers without '.0' (as the paper's files)."""
     value = float(value)
     if not math.isfinite(value):
-        raise ValueError(f"cannot write a non-finite value: {value}")
+        raise InputError(f"cannot write a non-finite value: {value}")
     if value.is_integer() and abs(value) < 1e15:
         return str(int(value))
     return repr(value)
@@ -209,9 +210,9 @@ def write_dataset(path: str | Path, dataset: Dataset) -> None:
     """Write ``path`` in the paper's layout (and its sidecar when the dataset has one)."""
     path = Path(path)
     if not np.isfinite(dataset.X).all():
-        raise ValueError(f"{path}: refusing to write NaN or inf features")
+        raise InputError(f"{path}: refusing to write NaN or inf features")
     if not np.isin(dataset.y, (0, 1)).all():
-        raise ValueError(f"{path}: labels must be 0 or 1")
+        raise InputError(f"{path}: labels must be 0 or 1")
     with path.open("w", newline="") as f:
         for x, label in zip(dataset.X, dataset.y):
             f.write(",".join([format_number(v) for v in x] + [str(int(label))]) + "\n")

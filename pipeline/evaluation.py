@@ -14,6 +14,7 @@ from typing import Mapping
 
 import numpy as np
 from sklearn.model_selection import GroupKFold, cross_val_predict
+from .errors import InputError
 
 PAPER_SHUFFLE_SEED = 0
 PAPER_FOLDS = 5
@@ -82,7 +83,7 @@ def confusion(y_true, y_pred) -> Confusion:
     y_true = np.asarray(y_true).astype(int).reshape(-1)
     y_pred = np.asarray(y_pred).astype(int).reshape(-1)
     if y_true.shape != y_pred.shape:
-        raise ValueError(f"confusion: {y_true.size} labels but {y_pred.size} predictions")
+        raise InputError(f"confusion: {y_true.size} labels but {y_pred.size} predictions")
     return Confusion(
         tp=int(np.sum((y_true == 1) & (y_pred == 1))), tn=int(np.sum((y_true == 0) & (y_pred == 0))),
         fp=int(np.sum((y_true == 0) & (y_pred == 1))), fn=int(np.sum((y_true == 1) & (y_pred == 0))),
@@ -107,7 +108,7 @@ def cross_validated_predictions(estimator, X, y, groups=None, folds: int = PAPER
         return cross_val_predict(estimator, X, y, cv=folds)
     n_groups = len(np.unique(groups))
     if n_groups < folds:
-        raise ValueError(f"grouped folds need at least {folds} episodes, the data has {n_groups}")
+        raise InputError(f"grouped folds need at least {folds} episodes, the data has {n_groups}")
     return cross_val_predict(estimator, X, y, cv=GroupKFold(n_splits=folds), groups=groups)
 
 
@@ -144,7 +145,7 @@ def mcnemar(a: str, b: str, correct_a, correct_b, alpha: float = MCNEMAR_ALPHA) 
     ca = np.asarray(correct_a, dtype=bool)
     cb = np.asarray(correct_b, dtype=bool)
     if ca.shape != cb.shape:
-        raise ValueError(f"mcnemar: {a} has {ca.size} frames, {b} has {cb.size}")
+        raise InputError(f"mcnemar: {a} has {ca.size} frames, {b} has {cb.size}")
     n01 = int(np.sum(~ca & cb))
     n10 = int(np.sum(ca & ~cb))
     p = mcnemar_exact_p(n01, n10)

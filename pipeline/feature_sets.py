@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from sklearn.base import BaseEstimator, TransformerMixin
+from .errors import InputError
 
 FEATURE_DESCRIPTIONS = {
     "TS": "touch gamma' (any sensor active)",
@@ -41,7 +42,7 @@ class FeatureSet:
     def __post_init__(self) -> None:
         unknown = sorted(set(self.features) - set(REDUCED_FEATURES))
         if unknown or not self.features:
-            raise ValueError(
+            raise InputError(
                 f"feature set must be a non-empty combination of {'+'.join(REDUCED_FEATURES)}, "
                 f"got {sorted(self.features)}"
             )
@@ -53,15 +54,15 @@ class FeatureSet:
         if isinstance(text, FeatureSet):
             return text
         if not isinstance(text, str) or not text.strip():
-            raise ValueError(f"feature set must be text like 'TS+HP+GA', got {text!r}")
+            raise InputError(f"feature set must be text like 'TS+HP+GA', got {text!r}")
         if text.strip().lower() == "all":
             return cls(frozenset(REDUCED_FEATURES))
         parts = [part.strip().upper() for part in text.split("+")]
         if "" in parts or len(set(parts)) != len(parts):
-            raise ValueError(f"feature set {text!r}: empty or repeated feature names")
+            raise InputError(f"feature set {text!r}: empty or repeated feature names")
         unknown = [part for part in parts if part not in REDUCED_FEATURES]
         if unknown:
-            raise ValueError(
+            raise InputError(
                 f"feature set {text!r}: unknown feature(s) {unknown}; known: "
                 + ", ".join(f"{k} = {v}" for k, v in FEATURE_DESCRIPTIONS.items())
             )
@@ -95,7 +96,7 @@ class FeatureSet:
     def select(self, X: np.ndarray) -> np.ndarray:
         X = np.asarray(X, dtype=float)
         if X.ndim != 2 or X.shape[1] != len(DATASET_COLUMNS):
-            raise ValueError(
+            raise InputError(
                 f"expected X with {len(DATASET_COLUMNS)} columns {DATASET_COLUMNS}, got shape {X.shape}"
             )
         return X[:, self.dataset_indices]

@@ -23,6 +23,7 @@ from .datasets import Dataset
 from .feature_sets import FeatureSet
 from .models import MODEL_NAMES, check_model_name, make_runtime_classifier
 from .scaling import FeatureScaling
+from .errors import InputError, MissingInputError
 
 FORMAT = "phri-intention-model"
 FORMAT_VERSION = 1
@@ -72,7 +73,7 @@ def train_model(
     X = fs.select(dataset.X)
     y = dataset.y.astype(int)
     if len(np.unique(y)) < 2:
-        raise ValueError(f"training data {data_name or dataset.source}: needs both labels, has only {np.unique(y)}")
+        raise InputError(f"training data {data_name or dataset.source}: needs both labels, has only {np.unique(y)}")
     classifier = make_runtime_classifier(model).fit(X, y)
     info = {"name": data_name or (Path(dataset.source).name if dataset.source else None),
             "sha256": data_sha256, "rows": int(y.size), "positives": int(y.sum())}
@@ -111,7 +112,7 @@ def load_model(path: str | Path, feature_set: FeatureSet | str | None = None) ->
     """Read and refit a model file; ``feature_set``, if given, must be the one it was trained on."""
     path = Path(path)
     if not path.is_file():
-        raise FileNotFoundError(f"model file not found: {path}")
+        raise MissingInputError(f"model file not found: {path}")
     try:
         doc = json.loads(path.read_text())
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:

@@ -15,6 +15,7 @@ from sklearn.svm import SVC
 
 from .feature_sets import ColumnSelector, FeatureSet
 from .knn import FastKNN
+from .errors import InputError
 
 MODEL_NAMES = ("svm", "nn", "knn11", "knn51")
 MODEL_TITLES = {"svm": "SVM", "nn": "NN [5,10,1]", "knn11": "kNN-11", "knn51": "kNN-51"}
@@ -23,7 +24,7 @@ KNN_NEIGHBORS = {"knn11": 11, "knn51": 51}
 
 def check_model_name(name: str) -> str:
     if name not in MODEL_NAMES:
-        raise ValueError(f"unknown model {name!r}; choose one of {', '.join(MODEL_NAMES)}")
+        raise InputError(f"unknown model {name!r}; choose one of {', '.join(MODEL_NAMES)}")
     return name
 
 

@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Iterable
 
 import numpy as np
+from .errors import InputError
 
 
 @dataclass(frozen=True)
@@ -33,9 +34,9 @@ class FeatureScaling:
         for f in fields(self):
             value = getattr(self, f.name)
             if not isinstance(value, (int, float)) or isinstance(value, bool):
-                raise ValueError(f"FeatureScaling.{f.name} must be a number, got {value!r}")
+                raise InputError(f"FeatureScaling.{f.name} must be a number, got {value!r}")
             if not math.isfinite(value) or value <= 0:
-                raise ValueError(f"FeatureScaling.{f.name} must be finite and > 0, got {value!r}")
+                raise InputError(f"FeatureScaling.{f.name} must be finite and > 0, got {value!r}")
             object.__setattr__(self, f.name, float(value))
 
     @classmethod
@@ -49,7 +50,7 @@ class FeatureScaling:
             v = np.asarray(values, dtype=float).reshape(-1)
             v = v[np.isfinite(v)]
             if v.size == 0 or v.max() <= 0:
-                raise ValueError(f"cannot fit {name}: no finite positive training value")
+                raise InputError(f"cannot fit {name}: no finite positive training value")
             maxima[name] = float(v.max())
         return cls(**maxima)
 
@@ -66,17 +67,17 @@ class FeatureScaling:
         for t, d, a in episodes:
             t, d, a = (np.asarray(x, dtype=float).reshape(-1) for x in (t, d, a))
             if not (t.size == d.size == a.size):
-                raise ValueError("fit_episodes: t, d_m and alpha_rad must have the same length")
+                raise InputError("fit_episodes: t, d_m and alpha_rad must have the same length")
             dt = np.diff(t)
             if np.any(dt <= 0):
-                raise ValueError("fit_episodes: time stamps must increase within an episode")
+                raise InputError("fit_episodes: time stamps must increase within an episode")
             d_all.append(d)
             a_all.append(a)
             with np.errstate(invalid="ignore"):
                 dd_all.append(np.abs(np.diff(d)) / dt)
                 da_all.append(np.abs(np.diff(a)) / dt)
         if not d_all:
-            raise ValueError("fit_episodes: no episodes")
+            raise InputError("fit_episodes: no episodes")
         return cls.fit(np.concatenate(d_all), np.concatenate(dd_all),
                        np.concatenate(a_all), np.concatenate(da_all))
 
@@ -87,15 +88,15 @@ class FeatureScaling:
     def from_dict(cls, data, source: str = "scaling") -> FeatureScaling:
         names = [f.name for f in fields(cls)]
         if not isinstance(data, dict):
-            raise ValueError(f"{source}: expected an object with keys {names}, got {type(data).__name__}")
+            raise InputError(f"{source}: expected an object with keys {names}, got {type(data).__name__}")
         missing = [n for n in names if n not in data]
         extra = [k for k in data if k not in names]
         if missing or extra:
-            raise ValueError(f"{source}: missing keys {missing}, unknown keys {extra}; expected {names}")
+            raise InputError(f"{source}: missing keys {missing}, unknown keys {extra}; expected {names}")
         try:
             return cls(**{n: data[n] for n in names})
         except ValueError as exc:
-            raise ValueError(f"{source}: {exc}") from None
+            raise InputError(f"{source}: {exc}") from None
 
     def save(self, path: str | Path) -> None:
         Path(path).write_text(json.dumps(self.to_dict(), indent=2) + "\n")
@@ -106,5 +107,5 @@ class FeatureScaling:
         try:
             data = json.loads(path.read_text())
         except json.JSONDecodeError as exc:
-            raise ValueError(f"{path}: not valid JSON ({exc})") from None
+            raise InputError(f"{path}: not valid JSON ({exc})") from None
         return cls.from_dict(data, source=str(path))

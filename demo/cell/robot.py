@@ -7,6 +7,7 @@ from typing import Sequence
 
 import numpy as np
 import pybullet as p
+from pipeline.errors import MissingInputError
 
 ARM_SIDES = ("right", "left")
 ARM_JOINT_SUFFIXES = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
@@ -30,7 +31,7 @@ class Robot:
                  base_position: Sequence[float] = BASE_POSITION_M, self_collision: bool = True):
         urdf_path = Path(urdf_path)
         if not urdf_path.is_file():
-            raise FileNotFoundError(f"robot URDF not found: {urdf_path} "
+            raise MissingInputError(f"robot URDF not found: {urdf_path} "
                                     "(run `python urdf/generate_baxter.py`)")
         self.client = client
         flags = p.URDF_USE_SELF_COLLISION if self_collision else 0

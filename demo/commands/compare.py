@@ -8,6 +8,7 @@ and summary.json; summary.json at the top of --out holds every scenario and case
 from __future__ import annotations
 
 from pathlib import Path
+from pipeline.errors import InputError
 
 
 def add_arguments(parser) -> None:
@@ -29,6 +30,6 @@ def run(args) -> int:
     for name in names:
         scenarios.load(name)  # unknown names fail here, before anything runs
     if args.jobs < 1:
-        raise ValueError(f"--jobs must be >= 1, got {args.jobs}")
+        raise InputError(f"--jobs must be >= 1, got {args.jobs}")
     compare(args.out, names, args.seed, args.train_data, args.jobs, video=not args.no_video)
     return 0

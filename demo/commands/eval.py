@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from pipeline.errors import InputError
 
 
 def add_arguments(parser) -> None:
@@ -36,13 +37,13 @@ def run(args) -> int:
     train = read_dataset(train_path, sidecar=None if args.grouped else False)  # episodes: grouped folds only
     if args.test is not None:
         if args.grouped:
-            raise ValueError("--grouped applies to cross-validation; leave out --test to use it")
+            raise InputError("--grouped applies to cross-validation; leave out --test to use it")
         test = read_dataset(args.test, sidecar=False)
         pred = make_pipeline(args.model, features).fit(train.X, train.y).predict(test.X)
         counts, y_true, protocol = confusion(test.y, pred), test.y, f"trained on {train_path.name}, tested on {args.test.name}"
     else:
         if args.grouped and train.episodes is None:
-            raise ValueError(f"--grouped needs episode ids: {train_path} has no sidecar file")
+            raise InputError(f"--grouped needs episode ids: {train_path} has no sidecar file")
         data = train.take(paper_shuffle_order(len(train)))
         groups = data.episodes if args.grouped else None
         pred = cross_validated_predictions(make_pipeline(args.model, features), data.X, data.y, groups)

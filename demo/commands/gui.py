@@ -8,6 +8,7 @@ Keys t (safety stop), h (look away / look back), b (bump), q (quit); see
 from __future__ import annotations
 
 import sys
+from pipeline.errors import InputError
 
 
 def add_arguments(parser) -> None:
@@ -26,7 +27,7 @@ def run(args) -> int:
     from demo.gui.interactive import GuiConfig, GuiUnavailable, check_display, run_gui
 
     if not args.pipeline_hz > 0:
-        raise ValueError(f"--pipeline-hz must be > 0, got {args.pipeline_hz}")
+        raise InputError(f"--pipeline-hz must be > 0, got {args.pipeline_hz}")
     try:
         check_display()  # before training: fail in a blink, not after the model is built
         from demo.classifier import train_robot_model

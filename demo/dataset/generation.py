@@ -51,6 +51,7 @@ from pipeline.datasets import (CSV_COLUMNS, Dataset, Sidecar, companion_path, fo
 from pipeline.features import FeatureConfig, FeatureExtractor
 from pipeline.observation import Observation
 from pipeline.scaling import FeatureScaling
+from pipeline.errors import InputError, MissingInputError
 
 DECIMALS = 9  # as the paper's released files
 
@@ -73,17 +74,17 @@ class GenerationConfig:
 
     def __post_init__(self) -> None:
         if isinstance(self.episodes, bool) or not isinstance(self.episodes, (int, np.integer)) or self.episodes < 1:
-            raise ValueError(f"episodes must be a whole number >= 1, got {self.episodes!r}")
+            raise InputError(f"episodes must be a whole number >= 1, got {self.episodes!r}")
         if not (isinstance(self.seconds, (int, float)) and math.isfinite(self.seconds) and self.seconds >= 1.0):
-            raise ValueError(f"seconds must be a number >= 1 (s), got {self.seconds!r}")
+            raise InputError(f"seconds must be a number >= 1 (s), got {self.seconds!r}")
         if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) or self.seed < 0:
-            raise ValueError(f"seed must be a whole number >= 0, got {self.seed!r}")
+            raise InputError(f"seed must be a whole number >= 0, got {self.seed!r}")
         for name in ("physics_hz", "pipeline_hz"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise ValueError(f"{name} must be a number > 0 (Hz), got {value!r}")
+                raise InputError(f"{name} must be a number > 0 (Hz), got {value!r}")
         if self.pipeline_hz > self.physics_hz:
-            raise ValueError(f"pipeline_hz ({self.pipeline_hz}) cannot exceed physics_hz ({self.physics_hz})")
+            raise InputError(f"pipeline_hz ({self.pipeline_hz}) cannot exceed physics_hz ({self.physics_hz})")
         object.__setattr__(self, "episode", replace(self.episode, duration_s=float(self.seconds)))
 
     def recipe(self) -> dict:
@@ -96,7 +97,7 @@ class GenerationConfig:
         keys = ("episodes", "seconds", "seed", "physics_hz", "pipeline_hz")
         missing = [k for k in keys if k not in recipe]
         if missing:
-            raise ValueError(f"recipe lacks {missing}; expected keys {list(keys)}")
+            raise InputError(f"recipe lacks {missing}; expected keys {list(keys)}")
         return cls(**{k: recipe[k] for k in keys})
 
 
@@ -173,7 +174,7 @@ def fit_scaling(recordings: list[EpisodeRecording]) -> FeatureScaling:
     try:
         return FeatureScaling.fit_episodes(raw_values(r) for r in recordings)
     except ValueError as exc:
-        raise ValueError(f"cannot fit the feature scaling on these episodes ({exc}): no touch with both hands "
+        raise InputError(f"cannot fit the feature scaling on these episodes ({exc}): no touch with both hands "
                          "seen, or no gaze; generate more or longer episodes") from None
 
 
@@ -261,7 +262,7 @@ class GenerationSummary:
 
 def check_jobs(jobs) -> int:
     if isinstance(jobs, bool) or not isinstance(jobs, (int, np.integer)) or jobs < 1:
-        raise ValueError(f"jobs must be a whole number >= 1, got {jobs!r}")
+        raise InputError(f"jobs must be a whole number >= 1, got {jobs!r}")
     return int(jobs)
 
 
@@ -290,9 +291,9 @@ def generate_dataset(config: GenerationConfig, out_csv: str | Path, jobs: int = 
     """Generate the episodes and write the dataset files beside ``out_csv``."""
     out_csv = Path(out_csv)
     if out_csv.suffix != ".csv":
-        raise ValueError(f"the output must be a .csv file, got {out_csv}")
+        raise InputError(f"the output must be a .csv file, got {out_csv}")
     if not out_csv.parent.is_dir():
-        raise FileNotFoundError(f"the output folder {out_csv.parent} does not exist")
+        raise MissingInputError(f"the output folder {out_csv.parent} does not exist")
     check_jobs(jobs)
     start = time.perf_counter()
     specs = episode_specs(config)
@@ -313,7 +314,7 @@ def generate_dataset(config: GenerationConfig, out_csv: str | Path, jobs: int = 
 def write_files(out_csv: Path, config: GenerationConfig, recordings: list[EpisodeRecording],
                 per_episode: list[EpisodeRows], scaling: FeatureScaling, command: str | None) -> None:
     if not any(rows.y.size for rows in per_episode):
-        raise ValueError("no valid frame was generated; nothing to write")
+        raise InputError("no valid frame was generated; nothing to write")
     names = [np.full(rows.y.size, r.name) for r, rows in zip(recordings, per_episode)]
     builds = [np.full(rows.y.size, r.build) for r, rows in zip(recordings, per_episode)]
     sidecar = Sidecar(episode=np.concatenate(names), t=np.concatenate([r.t for r in per_episode]),

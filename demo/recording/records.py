@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import IO, Iterable, Mapping
 
 from demo.safety import SAFETY_SWITCHES
+from pipeline.errors import MissingInputError
 
 
 STIFFNESS_MODES = ("compliant", "stiff")
@@ -168,7 +169,7 @@ def read_frames_csv(path: str | Path) -> list[FrameRecord]:
     """Read a `frames.csv` back into records. Extra columns are ignored; missing ones are errors."""
     path = Path(path)
     if not path.is_file():
-        raise FileNotFoundError(f"frames file not found: {path}")
+        raise MissingInputError(f"frames file not found: {path}")
     with path.open(newline="", encoding="utf-8") as f:
         reader = csv.reader(f)
         header = next(reader, None)

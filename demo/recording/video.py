@@ -11,6 +11,7 @@ import imageio.v2 as imageio
 import numpy as np
 
 from demo.recording.overlays import CASE_LABELS, check_rgb, compose_side_by_side, pad_even, resize_to_width
+from pipeline.errors import MissingInputError
 
 
 class VideoWriter:
@@ -70,7 +71,7 @@ def read_video(path: str | Path) -> tuple[Iterator[np.ndarray], float]:
     """(frames, fps) of a video file; frames are read lazily."""
     path = Path(path)
     if not path.is_file():
-        raise FileNotFoundError(f"video not found: {path}")
+        raise MissingInputError(f"video not found: {path}")
     reader = imageio.get_reader(path, format="FFMPEG")
     fps = float(reader.get_meta_data().get("fps", 30.0))
 

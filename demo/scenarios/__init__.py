@@ -13,9 +13,11 @@ from __future__ import annotations
 import importlib
 import pkgutil
 from dataclasses import dataclass
-from typing import Callable
+from typing import Any, Callable
 
+from demo.recording.scenario_metrics import GENERIC, resolve
 from demo.script import Script
+from pipeline.errors import InputError
 
 
 @dataclass(frozen=True)
@@ -24,9 +26,12 @@ class Scenario:
     title: str
     script: Callable[[int], Script]
     build: str = "male_p50"
-    # Which numbers summary.json reports: "distracted_guidance" (needs marks D and E),
-    # "body_collision", or "generic" (frame accuracy, timing).
-    metrics: str = "generic"
+    # What summary.json reports: a callable of the finished case (demo.recording.scenario_metrics;
+    # DISTRACTED_GUIDANCE needs marks D and E), or the name of one there.
+    metrics: Callable[[Any], dict] = GENERIC
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "metrics", resolve(self.metrics))
 
 
 def available() -> list[str]:
@@ -37,9 +42,9 @@ def available() -> list[str]:
 def load(name: str) -> Scenario:
     """The ``SCENARIO`` of module ``demo.scenarios.<name>``; a clear error for unknown names."""
     if name not in available():
-        raise ValueError(f"unknown scenario {name!r}; available: {', '.join(available())}")
+        raise InputError(f"unknown scenario {name!r}; available: {', '.join(available())}")
     module = importlib.import_module(f"{__name__}.{name}")
     scenario = getattr(module, "SCENARIO", None)
     if not isinstance(scenario, Scenario):
-        raise ValueError(f"demo/scenarios/{name}.py defines no SCENARIO = Scenario(...)")
+        raise InputError(f"demo/scenarios/{name}.py defines no SCENARIO = Scenario(...)")
     return scenario

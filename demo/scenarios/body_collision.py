@@ -5,6 +5,7 @@ stays stiff and its end effector moves about 2 cm; with it off the arm gives way
 """
 import math
 
+from demo.recording.scenario_metrics import BODY_COLLISION
 from demo.scenarios import Scenario
 from demo.script import Script
 
@@ -20,4 +21,4 @@ def script(seed: int) -> Script:
 
 
 SCENARIO = Scenario("body_collision", "Body collision (paper Fig. 8)", script, build="female_p50",
-                    metrics="body_collision")
+                    metrics=BODY_COLLISION)

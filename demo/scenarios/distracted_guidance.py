@@ -8,6 +8,7 @@ workpiece; Case 2 follows the push into it.
 """
 import math
 
+from demo.recording.scenario_metrics import DISTRACTED_GUIDANCE
 from demo.scenarios import Scenario
 from demo.script import Script
 
@@ -31,4 +32,4 @@ def script(seed: int) -> Script:
 
 
 SCENARIO = Scenario("distracted_guidance", "Distracted guidance (paper Fig. 7)", script, build="male_p50",
-                    metrics="distracted_guidance")
+                    metrics=DISTRACTED_GUIDANCE)

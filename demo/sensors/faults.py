@@ -12,6 +12,7 @@ from typing import Callable
 import numpy as np
 
 from .stream import Fault, Reading
+from pipeline.errors import InputError
 
 
 @dataclass(frozen=True)
@@ -115,7 +116,7 @@ class PadStuck(Fault):
             return reading
         names = reading.value.names
         if self.pad not in names:
-            raise ValueError(f"fault {self.spec!r}: no pad named {self.pad!r} (pads are URDF links such as {names[0]!r})")
+            raise InputError(f"fault {self.spec!r}: no pad named {self.pad!r} (pads are URDF links such as {names[0]!r})")
         values = reading.value.values.copy()
         values[names.index(self.pad)] = self.value
         return reading.with_value(PadValues(values, names))
@@ -132,16 +133,16 @@ def _float(option: str, text: str) -> float:
     try:
         value = float(text)
     except ValueError:
-        raise ValueError(f"fault {option}: {text!r} is not a number") from None
+        raise InputError(f"fault {option}: {text!r} is not a number") from None
     if not math.isfinite(value):
-        raise ValueError(f"fault {option}: {text!r} must be finite")
+        raise InputError(f"fault {option}: {text!r} must be finite")
     return value
 
 
 def _positive(option: str, text: str) -> float:
     value = _float(option, text)
     if value <= 0:
-        raise ValueError(f"fault {option}: {text!r} must be > 0")
+        raise InputError(f"fault {option}: {text!r} must be > 0")
     return value
 
 
@@ -162,10 +163,10 @@ FAULTS: dict[str, FaultType] = {
 def parse_window(spec: str, text: str) -> tuple[float, float]:
     start, sep, end = text.partition("-")
     if not sep:
-        raise ValueError(f"fault {spec!r}: window {text!r} must be T0-T1 (seconds)")
+        raise InputError(f"fault {spec!r}: window {text!r} must be T0-T1 (seconds)")
     t0, t1 = _float(spec, start), _float(spec, end)
     if not 0 <= t0 < t1:
-        raise ValueError(f"fault {spec!r}: window {text!r} needs 0 <= T0 < T1")
+        raise InputError(f"fault {spec!r}: window {text!r} needs 0 <= T0 < T1")
     return t0, t1
 
 
@@ -176,10 +177,10 @@ def parse_fault(spec: str) -> Fault:
     name, *params = body.split(":")
     kind = FAULTS.get(name)
     if kind is None:
-        raise ValueError(f"unknown fault {name!r} in {spec!r}; faults: {', '.join(FAULTS)}")
+        raise InputError(f"unknown fault {name!r} in {spec!r}; faults: {', '.join(FAULTS)}")
     if len(params) != len(kind.params):
         usage = ":".join((name, *kind.params))
-        raise ValueError(f"fault {spec!r}: expected {usage}")
+        raise InputError(f"fault {spec!r}: expected {usage}")
     t0, t1 = parse_window(spec, window) if at else (-math.inf, math.inf)
     return kind.make(*params, t0=t0, t1=t1, spec=text)
 

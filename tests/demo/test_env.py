@@ -1,0 +1,95 @@
+"""CellEnv: one case as a Gymnasium-style loop, a student's own policy, faults joining by name."""
+import math
+
+import numpy as np
+import pytest
+
+from demo.case import CaseConfig
+from demo.env import CellEnv
+from demo.safety import Case
+from demo.scenarios import Scenario
+from demo.script import Script
+from demo.sensors.faults import parse_fault
+from pipeline.observation import Observation
+
+
+def short_script(seed: int) -> Script:
+    return (Script(seed)
+            .at(0.0).stand_at((1.2, -0.3), yaw=math.radians(-171)).look_at("workpiece")
+            .at(0.3).reach("right", "right_wrist", duration=1.0)
+            .at(1.4).grasp("right")
+            .end_at(3.0))
+
+
+SHORT = Scenario("short", "Short grasp", short_script, build="male_p50")
+
+
+def config(**kwargs):
+    return CaseConfig(video=None, progress=False, physics_hz=250.0, **kwargs)
+
+
+def run(env, **step_kwargs):
+    observation, info = env.reset()
+    assert isinstance(observation, Observation) and info["t"] == 0.0
+    out = []
+    while True:
+        observation, reward, terminated, truncated, info = env.step(**step_kwargs)
+        out.append((reward, info))
+        assert not truncated
+        if terminated:
+            return out
+
+
+def test_a_case_is_a_plain_loop_of_pipeline_frames_and_ends():
+    with CellEnv(SHORT, config()) as env:
+        frames = run(env)
+        records = [info["record"] for _, info in frames]
+        assert len(records) == 31 and records[0].t == 0.0 and records[-1].t == pytest.approx(3.0)
+        assert all(info["observation"].t == pytest.approx(info["record"].t) for _, info in frames)
+        # no classifier: never intentional, so Case 1 keeps the arm stiff; the reward says when
+        # that agrees with the script (stiff is right before the grasp, wrong after it)
+        assert {r.stiffness for r in records} == {"stiff"}
+        rewards = np.array([reward for reward, _ in frames])
+        truth = np.array([r.ground_truth for r in records])
+        assert truth.any() and np.array_equal(rewards, (~truth).astype(float))
+        with pytest.raises(RuntimeError, match="after the case ended"):
+            env.step()
+
+
+def test_a_policy_of_ones_own_decides_the_arm():
+    with CellEnv(SHORT, config()) as env:
+        frames = run(env, compliant=True)
+        assert {info["record"].stiffness for _, info in frames} == {"compliant"}
+        assert env.world.controller.mode == "compliant"
+
+
+def test_reset_with_the_same_seed_gives_the_same_frames_and_another_seed_others():
+    def d_values(env, seed=None):
+        env.reset(seed)
+        values = []
+        terminated = False
+        while not terminated:
+            _, _, terminated, _, info = env.step()
+            values.append(info["record"].d)
+        return np.array(values)
+
+    with CellEnv(SHORT, config(case=Case.SAFETY_OFF)) as env:
+        first, again = d_values(env), d_values(env)
+        other = d_values(env, seed=5)
+    assert np.array_equal(first, again, equal_nan=True)
+    assert not np.array_equal(first, other, equal_nan=True)
+
+
+def test_faults_join_through_the_config_no_monkeypatching():
+    faults = (parse_fault("camera_drop@1.5-2.5"), parse_fault("pad_stuck_on:left_wrist_40_sensor@0-1"))
+    with CellEnv(SHORT, config(case=Case.SAFETY_OFF, faults=faults)) as env:
+        frames = run(env)
+    records = [info["record"] for _, info in frames]
+    seen = [info["seen"] for _, info in frames]
+    dropped = [r for r in records if 1.5 <= r.t < 2.5 - 1e-9]
+    assert dropped and not any(r.valid for r in dropped) and all(np.isnan(r.alpha) for r in dropped)
+    assert all(s.camera_frame is None for s, r in zip(seen, records) if 1.5 <= r.t < 2.5 - 1e-9)
+    assert any(r.valid for r in records if r.t >= 2.5)
+    # the stuck pad reads a touch before the hand gets there: gamma' = 1 and Case 2 yields
+    early = [r for r in records if r.t < 0.3]
+    assert all(r.gamma == 1.0 and r.stiffness == "compliant" for r in early)
