@@ -1,5 +1,6 @@
 """Random interaction episodes (issue 5): plans are seeded data, varied, and their scripts mean
-what the paper's labels mean. No physics here except one world to check the pad table."""
+what the paper's labels mean; the held kinds share one reach-grasp-push-release shape whose
+numbers come from the configuration. No physics here except worlds to check the cell's points."""
 from __future__ import annotations
 
 import re
@@ -10,8 +11,8 @@ import pytest
 
 from demo.human.builds import BUILDS
 from demo.dataset.generation import GenerationConfig, episode_specs
-from demo.dataset.planner import (KINDS, READY_PAD_CENTRES_M, TASK_POIS, EpisodeConfig, EpisodeMix,
-                                  plan_episode)
+from demo.dataset.planner import (GRASP_LINKS, KINDS, TASK_POIS, Attention, BlindKind, EpisodeConfig, EpisodeMix,
+                                  Holding, plan_episode, ready_points_m)
 from demo.script import Grasp, Guide, LookAt, Reach
 
 
@@ -63,7 +64,7 @@ def test_intent_follows_attention_on_the_task_and_the_grasping_hand():
             for t in holding:
                 target = script.gaze_target(t)
                 intent = script.intent(t)
-                if isinstance(target, str) and (target in TASK_POIS or target in READY_PAD_CENTRES_M):
+                if isinstance(target, str) and (target in TASK_POIS or target in GRASP_LINKS):
                     assert intent, (segment, t, target)
                     seen["attending"] += 1
                 elif target in ("left_hand", "right_hand") or not isinstance(target, str):
@@ -80,11 +81,11 @@ def test_grasps_follow_a_reach_of_the_same_hand_onto_a_link():
         for action in script.actions:
             if isinstance(action, Grasp):
                 reach = script.action_at(action.hand, action.t - 1e-6)
-                assert isinstance(reach, Reach) and reach.target in READY_PAD_CENTRES_M
+                assert isinstance(reach, Reach) and reach.target in GRASP_LINKS
             if isinstance(action, Guide):
                 assert action.velocity is not None  # relative pushes: stay near where the arm is
             if isinstance(action, LookAt) and isinstance(action.target, str):
-                assert action.target in (*TASK_POIS, *READY_PAD_CENTRES_M, "left_hand", "right_hand")
+                assert action.target in (*TASK_POIS, *GRASP_LINKS, "left_hand", "right_hand")
 
 
 def test_bad_configuration_is_named():
@@ -96,17 +97,66 @@ def test_bad_configuration_is_named():
         EpisodeConfig(mix=EpisodeMix(0, 0, 0, 0, 0, 0))
     with pytest.raises(ValueError, match="duration_s"):
         EpisodeConfig(duration_s=0.0)
+    with pytest.raises(ValueError, match=r"EpisodeConfig\.blind\.hold_s"):
+        EpisodeConfig(blind=BlindKind(hold_s=(4.0, 1.5)))
+    with pytest.raises(ValueError, match=r"EpisodeConfig\.attention\.idle_task_share"):
+        EpisodeConfig(attention=Attention(idle_task_share=1.5))
+    with pytest.raises(ValueError, match="left_arm_share"):
+        EpisodeConfig(left_arm_share=-0.1)
 
 
-def test_pad_table_matches_the_robot_in_its_ready_pose():
+HELD_KINDS = ("guide", "distracted", "blind", "other_hand")
+SLOW_HOLDING = Holding(grasp_after_reach_s=0.1, push_after_grasp_s=0.5, release_s=(1.0, 1.0), after_release_s=1.5)
+
+
+@pytest.mark.parametrize("holding", [Holding(), SLOW_HOLDING], ids=["default", "slow"])
+@pytest.mark.parametrize("kind", HELD_KINDS)
+def test_held_kinds_reach_grasp_push_and_release_with_the_configured_timing(kind, holding):
+    """Every held interaction: one hand reaches a link, grasps it when the reach is done,
+    pushes only while holding (from the configured delay on), then lets go; the next action
+    waits the configured pause. Checked on the segments the episode end does not cut."""
+    mix = EpisodeMix(**{k: float(k == kind) for k in KINDS})
+    config = EpisodeConfig(duration_s=60.0, mix=mix, holding=holding)
+    checked = 0
+    for plan in _plans(6, config):
+        for segment in plan.segments:
+            if segment.end_s >= plan.duration_s:
+                continue
+            calls = [c for c in plan.calls if segment.start_s - 1e-4 <= c.t < segment.end_s - 1e-4]
+            (grasp,) = [c for c in calls if c.method == "grasp"]
+            hand = grasp.args[0]
+            reach = next(c for c in calls if c.method == "reach" and c.args[0] == hand)
+            release = next(c for c in calls if c.method == "release" and c.args[0] == hand)
+            pushes = [c for c in calls if c.method == "guide"]
+            assert reach.args[1] in GRASP_LINKS and reach.t <= grasp.t < release.t
+            reach_s = dict(reach.kwargs)["duration"]
+            assert grasp.t == pytest.approx(reach.t + reach_s + holding.grasp_after_reach_s, abs=1e-3)
+            assert pushes and all(c.args[0] == hand for c in pushes)
+            assert pushes[0].t == pytest.approx(grasp.t + holding.push_after_grasp_s, abs=1e-3)
+            assert all(c.t + dict(c.kwargs)["duration"] <= release.t + 1e-3 for c in pushes)
+            assert segment.end_s - release.t == pytest.approx(holding.after_release_s, abs=1e-3)
+            if holding is SLOW_HOLDING:
+                assert dict(release.kwargs)["duration"] == 1.0
+            checked += 1
+    assert checked >= 10
+
+
+def test_cell_points_are_the_worlds_to_the_millimetre():
+    """The planner's pad centres and task points are those of a full default world in the ready
+    pose, rounded to whole millimetres."""
     from demo.cell.world import World, WorldConfig
 
+    points = ready_points_m()
+    assert tuple(points.pads_m) == GRASP_LINKS and tuple(points.task_m) == TASK_POIS
     world = World(WorldConfig())
     try:
         pads = defaultdict(list)
         for name, position in zip(world.skin.sensor_names, world.skin.sensor_positions()):
             pads[re.sub(r"_\d+_sensor$", "", name)].append(position)
-        for link, centre in READY_PAD_CENTRES_M.items():
-            assert np.linalg.norm(np.mean(pads[link], axis=0) - centre) < 0.01, link
+        wanted = {**{link: np.mean(pads[link], axis=0) for link in GRASP_LINKS},
+                  **{poi: world.pois.position(poi) for poi in TASK_POIS}}
+        for name, point in {**points.pads_m, **points.task_m}.items():
+            assert all(round(v, 3) == v for v in point), (name, point)
+            assert np.abs(np.array(point) - wanted[name]).max() <= 0.0005 + 1e-9, name
     finally:
         world.close()

@@ -1,0 +1,144 @@
+"""The interaction kinds (see :mod:`demo.dataset.planner`), each written on a :class:`Timeline`.
+
+The held kinds (guide, distracted, blind, other_hand) share :meth:`Timeline.hold_link` and
+differ in where the eyes are as the reach starts and what happens while holding.
+"""
+from __future__ import annotations
+
+import math
+from typing import Callable
+
+import numpy as np
+
+from .plans import Segment
+from .timeline import Hold, Timeline
+
+# Links a body part can press into (their pads sit at chest height).
+BUMP_LINKS = ("right_wrist", "right_upper_forearm", "left_wrist", "left_upper_forearm")
+BUMP_PARTS = ("torso", "right_upper_arm", "left_upper_arm")
+
+
+def guide(tl: Timeline) -> None:
+    """Grasp a link and guide the arm freely, watching the task (with glances)."""
+
+    def hold(hand: str, link: str, t_grasp: float, watching: str) -> Hold:
+        t_end = t_grasp + tl.u(tl.c.hold_s)
+        tl.glances(t_grasp, t_end, watching)
+        return Hold(t_end, f", watching {watching}")
+
+    tl.hold_link("guide", tl.watch_task, hold)
+
+
+def distracted(tl: Timeline) -> None:
+    """Guiding, but the eyes go elsewhere in the middle of the touch while the hand keeps
+    pushing; sometimes they come back (intentional again), sometimes the hand lets go first."""
+    c = tl.c.distracted
+
+    def hold(hand: str, link: str, t_grasp: float, watching: str) -> Hold:
+        t_away = t_grasp + tl.u(c.away_after_s)
+        away = tl.u(tl.c.distraction_s)
+        method, args = tl.distraction()
+        tl.call(t_away, method, *args)
+        tl.glances(t_grasp, t_away, watching)
+        t_end = t_away + away
+        detail = f", watching {watching}, {method} {args[0]} for {away:.1f} s"
+        if tl.rng.random() < c.back_share:  # attention comes back while still holding
+            t_end += tl.u(c.hold_after_back_s)
+            again = tl.task_target(link)
+            tl.call(t_away + away, "look_at", again)
+            tl.glances(t_away + away, t_end, again)
+            return Hold(t_end, detail + ", then back")
+        return Hold(t_end, detail + ", lets go")
+
+    tl.hold_link("distracted", tl.watch_task, hold)
+
+
+def blind(tl: Timeline) -> None:
+    """Reach and hold while looking away from the start."""
+    c = tl.c.blind
+
+    def look_away(link: str) -> str:
+        method, args = tl.distraction()
+        tl.call(max(0.0, tl.t - c.look_away_lead_s), method, *args)
+        return f"{method} {args[0]}"
+
+    def hold(hand: str, link: str, t_grasp: float, looking: str) -> Hold:
+        return Hold(t_grasp + tl.u(c.hold_s), f", {looking}")
+
+    tl.hold_link("blind", look_away, hold)
+
+
+def other_hand(tl: Timeline) -> None:
+    """Hold with one hand while watching the other, raised hand (the paper's reason for gating
+    the hands' gaze angles)."""
+    c = tl.c.other_hand
+
+    def hold(hand: str, link: str, t_grasp: float, watching: str) -> Hold:
+        other = "left" if hand == "right" else "right"
+        t_end = t_grasp + tl.u(c.hold_s)
+        # the free hand comes up in front of the chest (as if holding something) and is watched
+        t_raise = t_grasp + tl.u(c.raise_after_s)
+        side = 1.0 if other == "left" else -1.0
+        forward = tl.u(c.forward_m)
+        lateral = side * tl.u(c.lateral_m)
+        point = (tl.xy[0] + forward * math.cos(tl.yaw) - lateral * math.sin(tl.yaw),
+                 tl.xy[1] + forward * math.sin(tl.yaw) + lateral * math.cos(tl.yaw),
+                 tl.dims.shoulder_height - tl.u(c.below_shoulder_m))
+        tl.call(t_raise, "reach", other, tuple(round(v, 3) for v in point), duration=c.raise_s)
+        tl.call(t_raise + c.look_after_raise_s, "look_at", f"{other}_hand")
+        return Hold(t_end, f", watching the {other} hand", ((other, c.lower_s),))
+
+    tl.hold_link("other_hand", tl.watch_task, hold)
+
+
+def brush(tl: Timeline) -> None:
+    """Reach for a point beyond a link, so the forearm or wrist brushes against it."""
+    c = tl.c.brush
+    link, hand = tl.step_up_to_link()
+    pad = np.array(tl.points.pads_m[link])
+    start = tl.t
+    away_from_person = np.array([pad[0] - tl.xy[0], pad[1] - tl.xy[1], 0.0])
+    away_from_person /= np.linalg.norm(away_from_person)
+    beyond = pad + away_from_person * tl.u(c.beyond_m) + np.array([0.0, 0.0, -tl.u(c.below_m)])
+    watch = tl.look_somewhere(c.task_watch_share)
+    hold = tl.u(c.hold_s)
+    tl.call(tl.t, "reach", hand, tuple(round(float(v), 3) for v in beyond), duration=round(tl.u(c.reach_s), 3))
+    reached = c.reach_s[1]  # the arm is held out once the longest reach would be done
+    tl.call(tl.t + reached + hold, "release", hand, duration=c.release_s)
+    tl.t += reached + hold + tl.c.holding.after_release_s
+    tl.segments.append(Segment(start, tl.t, "brush", f"{hand} arm past {link}, watching {watch}"))
+
+
+def bump(tl: Timeline) -> None:
+    """Torso or upper arm (elbow) pressed into a link, facing it or side-on, looking at the
+    task or away (the paper's Fig. 8)."""
+    c = tl.c.bump
+    near_left = tl.xy[1] > c.left_arm_above_y_m
+    links = [n for n in BUMP_LINKS if n.startswith("left_") == near_left]
+    link = str(tl.rng.choice(links))
+    part = str(tl.rng.choice(BUMP_PARTS))
+    # the torso's chest-or-back draw is made whatever the part (moving it would change every later draw)
+    turn = {"torso": float(tl.rng.choice([0.0, math.pi])),
+            "right_upper_arm": math.pi / 2, "left_upper_arm": -math.pi / 2}[part]
+    pad = tl.points.pads_m[link]
+    # from straight in front of the link, where the chest and upper arms meet its pads
+    tl.go_near(pad[:2], tl.u(c.distance_m), turn_rad=turn, region=tl.c.bump_region_m, spread_rad=c.spread_rad)
+    start = tl.t
+    watch = tl.look_somewhere(c.task_watch_share)
+    duration = tl.u(tl.c.bump_s)
+    tl.call(tl.t + c.start_s, "bump", part, link, duration=round(duration, 3),
+            push_m=round(tl.u(c.push_m), 3), force_n=round(tl.u(c.force_n), 1))
+    tl.t += c.start_s + duration + c.after_s
+    tl.segments.append(Segment(start, tl.t, "bump", f"{part} into {link}, watching {watch}"))
+
+
+def idle(tl: Timeline, bounds: tuple[float, float]) -> None:
+    """Stand and look around: at the task or elsewhere (no touch)."""
+    duration = tl.u(bounds)
+    tl.look_somewhere(tl.c.attention.idle_task_share)
+    tl.t += duration
+
+
+INTERACTIONS: dict[str, Callable[[Timeline], None]] = {
+    "guide": guide, "distracted": distracted, "blind": blind, "other_hand": other_hand, "brush": brush, "bump": bump,
+}
