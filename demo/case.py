@@ -32,6 +32,9 @@ class CaseConfig:
     camera_height_px: int = 240
     video: VideoConfig | None = field(default_factory=VideoConfig)
     faults: Sequence = ()  # demo.sensors.Fault objects (demo.sensors.faults.parse_fault)
+    # With the safety stop on, the arm stiffens when no valid estimate came for this long
+    # (None: 2.5 pipeline periods); the per-frame rules act first, this catches a stalled loop.
+    watchdog_s: float | None = None
     progress: bool = True
     progress_position: int = 0
     connection_mode: str = "direct"  # "gui" for `phri-demo gui`
@@ -39,6 +42,16 @@ class CaseConfig:
     def __post_init__(self) -> None:
         if not isinstance(self.case, Case):
             raise ValueError(f"CaseConfig.case must be a demo.safety.Case, got {self.case!r}")
+        if not self.pipeline_hz > 0 or not self.physics_hz > 0:
+            raise ValueError("CaseConfig.pipeline_hz and physics_hz must be > 0")
+
+    @property
+    def pipeline_period_s(self) -> float:
+        return 1.0 / self.pipeline_hz
+
+    @property
+    def watchdog_budget_s(self) -> float:
+        return self.watchdog_s if self.watchdog_s is not None else 2.5 * self.pipeline_period_s
 
 
 @dataclass
@@ -50,6 +63,8 @@ class CaseResult:
     tool_contacts: list
     wall_s: float
     sim_s: float
+    errors: int = 0  # exceptions caught in the per-frame path (each made its frame stiff)
+    watchdog_trips: int = 0
 
 
 def case_seeds(seed: int) -> dict[str, int]:
@@ -61,7 +76,7 @@ def case_seeds(seed: int) -> dict[str, int]:
 
 def build_record(t: float, estimate, raw_full: float, intentional_full, compliant: bool, case: Case, *,
                  ground_truth: bool, ee: np.ndarray, ee_speed: float, force_n: float,
-                 events: dict[str, float]) -> FrameRecord:
+                 events: dict[str, float], fault: str = "", problem: str = "") -> FrameRecord:
     """One pipeline frame as recorded in frames.csv."""
     r = estimate.features.reduced
     return FrameRecord(
@@ -70,7 +85,7 @@ def build_record(t: float, estimate, raw_full: float, intentional_full, complian
         raw_full=raw_full, intentional_full=intentional_full, valid=estimate.valid,
         ground_truth=ground_truth, stiffness="compliant" if compliant else "stiff",
         safety=case.switch, ee_x_m=ee[0], ee_y_m=ee[1], ee_z_m=ee[2],
-        ee_speed_mps=ee_speed, force_n=force_n, event=active_event(events, t))
+        ee_speed_mps=ee_speed, force_n=force_n, event=active_event(events, t), fault=fault, problem=problem)
 
 
 def run_case(scenario, config: CaseConfig, model, full_classifier=None, recorder=None) -> CaseResult:
@@ -102,7 +117,7 @@ def run_case(scenario, config: CaseConfig, model, full_classifier=None, recorder
             progress.close()
         wall = time.perf_counter() - start
         return CaseResult(scenario.name, config.case.file_stem, records, dict(env.events),
-                          list(env.world.tool_contacts), wall, env.world.t)
+                          list(env.world.tool_contacts), wall, env.world.t, len(env.errors), env.watchdog_trips)
     finally:
         env.close()
 

@@ -15,9 +15,10 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
-from demo.case import CaseConfig, run_case
+from demo.case import CaseConfig, CaseResult, run_case
 from demo.recording.case_video import VideoConfig
 from demo.safety import CASE_STEMS, CASES, Case
+from demo.sensors.faults import parse_fault
 
 SCENARIOS = ("distracted_guidance", "body_collision")
 
@@ -31,6 +32,7 @@ class CaseJob:
     train_data: str | None = None
     video: bool = True
     progress_position: int = 0
+    faults: tuple[str, ...] = ()  # fault specs (demo.sensors.faults), the same for both cases
 
 
 def run_one_case(job: CaseJob) -> tuple[str, str, dict, dict]:
@@ -44,16 +46,25 @@ def run_one_case(job: CaseJob) -> tuple[str, str, dict, dict]:
     model = train_robot_model(job.train_data)
     full = FullFeatureClassifier.load() if job.train_data is None else None
     config = CaseConfig(case=job.case, seed=job.seed, video=VideoConfig() if job.video else None,
-                        progress_position=job.progress_position)
+                        progress_position=job.progress_position, faults=tuple(parse_fault(f) for f in job.faults))
     scenario_dir = Path(job.out_dir) / scenario.name
     scenario_dir.mkdir(parents=True, exist_ok=True)
     stem = job.case.file_stem
     with CaseRecorder.for_case(scenario_dir, job.case, video=config.video) as rec:
         result = run_case(scenario, config, model, full, recorder=rec)
-    summary = scenario.metrics(result)
+    summary = {**scenario.metrics(result), **fail_safe_counts(result, job.faults)}
     write_summary(scenario_dir / f"{stem}_summary.json", {scenario.name: {stem: summary}})
     (scenario_dir / f"{stem}_events.json").write_text(json.dumps(result.events, indent=2) + "\n")
     return scenario.name, stem, summary, result.events
+
+
+def fail_safe_counts(result: CaseResult, faults) -> dict:
+    """What went wrong in a case and how the fail-safe took it: the faults asked for, the frames
+    that could not be used, the exceptions caught, the watchdog's interventions."""
+    invalid = sum(not r.valid for r in result.records)
+    return {"faults": list(faults), "invalid_frames": invalid,
+            "invalid_fraction": invalid / len(result.records) if result.records else None,
+            "errors": result.errors, "watchdog_trips": result.watchdog_trips}
 
 
 def write_comparison(out_dir: Path, scenario_name: str, events: dict) -> dict:
@@ -95,14 +106,14 @@ def _run_in_parallel(case_jobs: list[CaseJob], out_dir: Path, jobs: int) -> list
 
 
 def compare(out_dir: Path, scenario_names=SCENARIOS, seed: int = 0, train_data: str | None = None,
-            jobs: int = 2, video: bool = True) -> dict:
+            jobs: int = 2, video: bool = True, faults: tuple[str, ...] = ()) -> dict:
     """Every scenario with the safety stop on and off; returns the summary (also summary.json)."""
     from demo.recording.metrics import write_summary
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
-    case_jobs = [CaseJob(name, case, out_dir, seed, train_data, video, progress_position=i)
+    case_jobs = [CaseJob(name, case, out_dir, seed, train_data, video, progress_position=i, faults=tuple(faults))
                  for i, (name, case) in enumerate((n, c) for n in scenario_names for c in CASES)]
     if jobs <= 1:
         outcome = [run_one_case(job) for job in case_jobs]

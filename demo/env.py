@@ -18,9 +18,15 @@ recognizer's estimate (``"estimate"``) and what perception saw (``"seen"``). ``r
 when the arm's compliance agrees with the script's ground truth (compliant exactly while the
 touch is intentional), else 0.0. The demo, the dataset generator and the GUI are plain loops
 over this.
+
+Fail-safe: an exception anywhere in the per-frame path (perception, features, classifier, a bad
+observation, the record) makes that frame unintentional and the arm stiff; it is counted in
+``errors`` and logged, and the case goes on. With the safety stop on, a watchdog before every
+physics step stiffens the arm when no valid estimate has come for ``CaseConfig.watchdog_budget_s``.
 """
 from __future__ import annotations
 
+import logging
 import math
 from dataclasses import replace
 
@@ -28,8 +34,12 @@ import numpy as np
 
 from demo.case import CaseConfig, build_record, case_seeds
 from demo.safety import Case, arm_compliant
+from pipeline.features import FrameFeatures
 from pipeline.runtime import IntentionEstimate, IntentionRecognizer
 from pipeline.smoothing import MovingWindowSmoother
+
+log = logging.getLogger(__name__)
+NAN5 = np.full(5, np.nan)
 
 
 class CellEnv:
@@ -56,9 +66,10 @@ class CellEnv:
     def _build(self) -> None:
         from demo.cell.world import WorldConfig
         from demo.human.person import ScriptedHuman
-        from demo.perception.simulated import Perception
+        from demo.perception.simulated import Perception, PerceptionConfig
         from demo.recording.case_video import open_world
         from demo.sensors import SensorSuite
+        from demo.sensors.faults import check_targets
 
         cfg = self.config
         seeds = case_seeds(cfg.seed)
@@ -69,9 +80,11 @@ class CellEnv:
                                             connection_mode=cfg.connection_mode), cfg.video)
         self.human = ScriptedHuman(self.world, self.script, build=self.scenario.build)
         sensors = self._sensors if self._sensors is not None else SensorSuite.build(cfg.faults, seeds["faults"])
+        check_targets(sensors.faults, self.world.skin.sensor_names)
         self.sensors = sensors
-        self.perception = Perception(self.world, self.human.avatar, rng=np.random.default_rng(seeds["perception"]),
-                                     sensors=sensors)
+        self.perception = Perception(self.world, self.human.avatar,
+                                     PerceptionConfig(camera_max_age_s=2 * cfg.pipeline_period_s),
+                                     rng=np.random.default_rng(seeds["perception"]), sensors=sensors)
         self.recognizer = (IntentionRecognizer.from_model(self.model, compute_full=self.full is not None)
                            if self.model is not None else IntentionRecognizer(_NeverIntentional(), "all", None))
         self.full_smoother = MovingWindowSmoother(self.full.smoothing) if self.full is not None else None
@@ -81,6 +94,10 @@ class CellEnv:
         self.pipeline_every = max(1, int(round(cfg.physics_hz / cfg.pipeline_hz)))
         self.video_every = self.video.every_steps(cfg.physics_hz) if self.video is not None else None
         self.n_steps = int(math.ceil(self.script.duration * cfg.physics_hz))
+        self.errors: list[tuple[float, str]] = []  # (t, what went wrong), one per failed frame
+        self.watchdog_trips = 0
+        self._last_valid_t = 0.0
+        self.world.add_pre_step_hook(self._watchdog)
 
     def reset(self, seed: int | None = None):
         """Back to t = 0; a new ``seed`` rebuilds the case with it (script, noise, faults)."""
@@ -92,7 +109,7 @@ class CellEnv:
         self._started = True
         self._step_index = 0
         self._previous_ee = None
-        self._observation, self._seen = self.perception.observe()
+        self._perceive()
         return self._observation, {"seen": self._seen, "t": self.world.t}
 
     def set_case(self, case: Case) -> None:
@@ -101,19 +118,39 @@ class CellEnv:
 
     # ------------------------------------------------------------------------------------------
     def step(self, compliant: bool | None = None):
-        if not self._started or self._observation is None:
+        if not self._started or self._ended:
             raise RuntimeError("CellEnv.step() after the case ended; call reset()")
-        record, estimate = self._decide(compliant)
+        try:
+            record, estimate = self._decide(compliant)
+        except Exception as exc:  # noqa: BLE001 -- whatever failed, this frame is unintentional
+            record, estimate = self._failed_frame(exc)
         info = {"record": record, "estimate": estimate, "seen": self._seen, "observation": self._observation}
         reward = 1.0 if (record.stiffness == "compliant") == record.ground_truth else 0.0
         terminated = self._advance()
         if terminated:
-            self._observation = None
+            self._ended = True
             return info["observation"], reward, True, False, info
-        self._observation, self._seen = self.perception.observe()
+        self._perceive()
         return self._observation, reward, False, False, info
 
+    _ended = False
+
+    def _perceive(self) -> None:
+        self._ended = False
+        try:
+            self._observation, self._seen = self.perception.observe()
+            self._perception_error = None
+        except Exception as exc:  # noqa: BLE001 -- decided on (stiff) at the next step
+            self._observation, self._seen, self._perception_error = None, None, exc
+
+    def _problem(self) -> str:
+        if self._seen is not None and self._seen.refused:
+            return self._seen.refused
+        return self.perception.pads_problem
+
     def _decide(self, compliant: bool | None):
+        if self._perception_error is not None:
+            raise self._perception_error
         estimate: IntentionEstimate = self.recognizer.update(self._observation)
         touched = estimate.features.reduced[0] == 1.0  # gamma': a pad reads a touch (NaN: unknown)
         if compliant is None:
@@ -127,10 +164,41 @@ class CellEnv:
         t = self.world.t
         record = build_record(t, estimate, raw_full, intentional_full, compliant, self.case,
                               ground_truth=bool(self.human.intent(t)), ee=ee, ee_speed=speed,
-                              force_n=float(np.linalg.norm(self.human.interaction_force())), events=self.events)
+                              force_n=float(np.linalg.norm(self.human.interaction_force())), events=self.events,
+                              fault=self.sensors.active_label(t), problem="" if estimate.valid else self._problem())
+        if estimate.valid:
+            self._last_valid_t = t
         if self.video is not None:
-            self.video.pipeline_frame(self._seen, estimate.intentional)
+            self.video.pipeline_frame(self._seen, estimate.intentional, record.fault)
         return record, estimate
+
+    def _failed_frame(self, exc: Exception):
+        """The frame whose processing raised: stiff, unintentional, counted, logged."""
+        world = self.world
+        world.controller.set_mode("stiff")
+        t = world.t
+        problem = f"error: {type(exc).__name__}: {exc}"
+        self.errors.append((t, problem))
+        log.warning("t = %.2f s: %s; the frame counts as unintentional and the arm is stiff", t, problem)
+        smoother = self.recognizer.smoother
+        smoothed = smoother.update(t, 0) if smoother.last_t is None or t > smoother.last_t else None
+        estimate = IntentionEstimate(t, FrameFeatures(t, NAN5.copy(), math.nan, math.nan), 0,
+                                     smoothed.mean if smoothed else 0.0, False, False)
+        ee = world.pois.position("tool_tip")
+        self._previous_ee = None
+        record = build_record(t, estimate, math.nan, None, False, self.case, ground_truth=bool(self.human.intent(t)),
+                              ee=ee, ee_speed=0.0, force_n=math.nan, events=self.events,
+                              fault=self.sensors.active_label(t), problem=problem)
+        if self.video is not None and self._seen is not None:
+            self.video.pipeline_frame(self._seen, False, record.fault)
+        return record, estimate
+
+    def _watchdog(self, world) -> None:
+        """Before every physics step: no valid estimate for too long, no compliance."""
+        if (self.case.safety_stop and world.controller.mode == "compliant"
+                and world.t - self._last_valid_t > self.config.watchdog_budget_s):
+            world.controller.set_mode("stiff")
+            self.watchdog_trips += 1
 
     def _advance(self) -> bool:
         """Physics (and video frames) up to the next pipeline frame; True when the case is over."""

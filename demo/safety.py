@@ -2,8 +2,10 @@
 
 Two cases are compared throughout the project (paper, Section VI-B):
 
-- **Case 1, safety stop on**: the arm is compliant only when the touch is intentional, as the
-  smoothed classifier output says; otherwise it stiffens and resists.
+- **Case 1, safety stop on**: the arm is compliant only while a pad reads a touch *and* the
+  smoothed classifier output says it is intentional; otherwise it stiffens and resists. (The
+  paper lets stiffness follow the smoothed output alone; requiring the touch as well stops the
+  arm drifting through the smoothing's tail after the user lets go.)
 - **Case 2, safety stop off**: the arm is compliant whenever a touch pad reads a touch, which is
   what a robot without intention recognition does.
 
@@ -79,5 +81,5 @@ def arm_compliant(case: Case, intentional: bool, touched: bool) -> bool:
     ``touched``: a pad reads a touch now (False when unknown).
     """
     if case.safety_stop:
-        return bool(intentional)
+        return bool(intentional) and bool(touched)
     return bool(touched)

@@ -31,7 +31,7 @@ CSV_COLUMNS = DATASET_COLUMNS + ("label",)
 SIDECAR_COLUMNS = ("episode", "t", "ground_truth")
 
 
-class DatasetError(ValueError):
+class DatasetError(InputError):
     """A malformed dataset file; the message names the file, line and column."""
 
     def __init__(self, path, problem: str, line: int | None = None, column: int | None = None,

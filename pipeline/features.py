@@ -1,4 +1,4 @@
-"""Per-frame features of the paper (Sec. II-C; METHOD.md "Features").
+"""Per-frame features of the paper (Sec. II-C; docs/method.md, "Features").
 
 For hand h in {L, R}, sensor j and point of interest i (all scaled to [0, 1], 1 = "as far as it
 gets", values beyond the training maxima clipped to 1):

@@ -29,7 +29,7 @@ FORMAT = "phri-intention-model"
 FORMAT_VERSION = 1
 
 
-class ModelFileError(ValueError):
+class ModelFileError(InputError):
     """A model file that is corrupt, of another format, or not what the caller expects."""
 
 

@@ -25,6 +25,9 @@ class Observation:
     - ``head_px`` / ``gaze_px``: (2,) head centroid H and gaze point G (image pixels); NaN when
       there is no gaze estimate.
     - ``poi_px``: points of interest by name -> (2,) image pixels (NaN when not visible).
+
+    Every value must be finite to be used: an infinite one is stored as NaN, unknown, so a
+    sensor that reports "infinitely far" can never make a frame valid.
     """
 
     t: float
@@ -44,13 +47,20 @@ class Observation:
                 f"Observation.sensor_positions must have shape ({touch.size}, 3) to match "
                 f"touch, got {sensors.shape}"
             )
-        object.__setattr__(self, "touch", touch)
-        object.__setattr__(self, "sensor_positions", sensors)
+        object.__setattr__(self, "touch", _unknown_if_infinite(touch))
+        object.__setattr__(self, "sensor_positions", _unknown_if_infinite(sensors))
         for name, size in (("hand_left", 3), ("hand_right", 3), ("head_px", 2), ("gaze_px", 2)):
             value = np.asarray(getattr(self, name), dtype=float).reshape(-1)
             if value.size != size:
                 raise ValueError(f"Observation.{name} must have {size} values, got {value.size}")
-            object.__setattr__(self, name, value)
+            object.__setattr__(self, name, _unknown_if_infinite(value))
         object.__setattr__(
-            self, "poi_px", {str(k): np.asarray(v, dtype=float).reshape(2) for k, v in self.poi_px.items()}
+            self, "poi_px", {str(k): _unknown_if_infinite(np.asarray(v, dtype=float).reshape(2))
+                             for k, v in self.poi_px.items()}
         )
+
+
+def _unknown_if_infinite(values: np.ndarray) -> np.ndarray:
+    if np.isinf(values).any():
+        return np.where(np.isinf(values), np.nan, values)
+    return values

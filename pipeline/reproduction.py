@@ -22,6 +22,7 @@ from .evaluation import (
 from .knn import FastKNN
 from .models import KNN_NEIGHBORS, MODEL_NAMES, MODEL_TITLES, make_classifier
 from .paper_results import PAPER_FILE_FEATURES, PAPER_FILE_NAMES, PAPER_ROWS, PAPER_TABLE2, PaperRow
+from .errors import MissingInputError
 
 
 def _fraction(percent: float | None) -> float | None:
@@ -102,14 +103,14 @@ def find_paper_files(data_dir: str | Path) -> dict[int, Path]:
     """The seven files in ``data_dir``: by their released names, else by their ``N-`` prefix."""
     data_dir = Path(data_dir)
     if not data_dir.is_dir():
-        raise FileNotFoundError(f"--data: not a directory: {data_dir}")
+        raise MissingInputError(f"--data: not a directory: {data_dir}")
     found = {}
     for index, name in PAPER_FILE_NAMES.items():
         path = data_dir / name
         if not path.is_file():
             candidates = sorted(c for c in data_dir.glob(f"{index}-*.csv") if not c.name.endswith(".sidecar.csv"))
             if len(candidates) != 1:
-                raise FileNotFoundError(
+                raise MissingInputError(
                     f"{data_dir}: expected the paper's file {name} (or one '{index}-*.csv'), "
                     f"found {[c.name for c in candidates]}"
                 )

@@ -6,11 +6,15 @@ from pathlib import Path
 
 import pytest
 
+REPO = Path(__file__).resolve().parents[1]
+
 
 @pytest.fixture(scope="session")
 def wong2023_dir() -> Path:
-    """The paper's real data (read-only reference, never copied into the repository)."""
-    root = Path(os.environ.get("PHRI_WONG2023", Path(__file__).resolve().parents[2] / "shared/reference/wong2023"))
+    """The paper's real data (read-only, never copied into the repository). Set PHRI_WONG2023 to
+    the folder that holds its `datasets/`; by default the tests look for the project's shared
+    reference folder beside the checkout (`../shared/reference/wong2023`), and skip without it."""
+    root = Path(os.environ.get("PHRI_WONG2023", REPO.parent / "shared" / "reference" / "wong2023"))
     if not (root / "datasets").is_dir():
         pytest.skip(f"the paper's data is not at {root} (set PHRI_WONG2023 to its folder)")
     return root

@@ -5,7 +5,7 @@
 The gravity and Coriolis terms come from PyBullet's inverse dynamics of the whole multibody at
 zero acceleration, once per step for all joints. The impedance part is clipped to the URDF's
 efforts, the compensation is not: Baxter carries its arms' weight itself (the big springs on the
-shoulder s1 joints and its own gravity compensation, which METHOD.md asks us to add in
+shoulder s1 joints and its own gravity compensation, which docs/method.md adds in
 simulation), so the motors' 50 / 15 N m are all left for the impedance. Clipping the sum
 instead would leave s1 about 16 N m in the ready pose, and the "stiff" arm would sag under a
 40 N push. The same preset drives both arms (the robot

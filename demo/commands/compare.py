@@ -20,6 +20,26 @@ def add_arguments(parser) -> None:
     parser.add_argument("--scenarios", default="distracted_guidance,body_collision",
                         help="comma-separated scenario names (default: both)")
     parser.add_argument("--no-video", action="store_true", help="frames, plots and summary only")
+    add_fault_argument(parser)
+
+
+def add_fault_argument(parser) -> None:
+    parser.add_argument("--fault", action="append", default=[], metavar="NAME[:PARAMS][@T0-T1]",
+                        help="a sensor fault for every case (repeatable; no window: the whole run). "
+                        "Faults: see `demo/sensors/faults.py` or the README, e.g. camera_freeze@11-15.5")
+
+
+def parse_faults(specs) -> tuple[str, ...]:
+    """The --fault options, each checked now, before any simulation (one clear error)."""
+    import re
+
+    from demo.cell.robot import DEFAULT_URDF
+    from demo.sensors.faults import check_targets, parse_fault
+
+    faults = [parse_fault(spec) for spec in specs]
+    if faults:
+        check_targets(faults, re.findall(r'<link name="(\w+_sensor)"', DEFAULT_URDF.read_text()))
+    return tuple(s.strip() for s in specs)
 
 
 def run(args) -> int:
@@ -31,5 +51,6 @@ def run(args) -> int:
         scenarios.load(name)  # unknown names fail here, before anything runs
     if args.jobs < 1:
         raise InputError(f"--jobs must be >= 1, got {args.jobs}")
-    compare(args.out, names, args.seed, args.train_data, args.jobs, video=not args.no_video)
+    faults = parse_faults(args.fault)
+    compare(args.out, names, args.seed, args.train_data, args.jobs, video=not args.no_video, faults=faults)
     return 0

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from demo.commands.compare import add_fault_argument, parse_faults
 from demo.safety import SAFETY_SWITCHES, Case
 
 
@@ -18,6 +19,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--train-data", default=None, metavar="CSV",
                         help="train the robot's kNN-11 on this CSV instead of the committed synthetic data")
     parser.add_argument("--no-video", action="store_true", help="frames, plot and summary only")
+    add_fault_argument(parser)
 
 
 def run(args) -> int:
@@ -27,8 +29,9 @@ def run(args) -> int:
     from demo.demonstration import CaseJob, run_one_case, write_comparison
 
     scenarios.load(args.scenario)
+    faults = parse_faults(args.fault)
     name, case, summary, events = run_one_case(CaseJob(args.scenario, Case.from_switch(args.safety), args.out, args.seed,
-                                                       args.train_data, video=not args.no_video))
+                                                       args.train_data, video=not args.no_video, faults=faults))
     write_comparison(args.out, name, events)
     print(json.dumps({name: {case: summary}}, indent=2, default=str))
     return 0

@@ -32,6 +32,10 @@ class PerceptionConfig:
     pose: PoseEstimatorConfig = field(default_factory=PoseEstimatorConfig)
     gaze: GazeEstimatorConfig = field(default_factory=GazeEstimatorConfig)
     poi_names: tuple[str, ...] = ("tool_tip", "screen", "workpiece")
+    # Inputs older than this are refused (the frame then counts as unintentional): by default
+    # 2 pipeline periods for a camera frame (set by the case) and 2 refresh periods for a pad.
+    camera_max_age_s: float = 0.2
+    pad_max_age_s: float | None = None  # None: 2 x the skin's refresh period
 
 
 @dataclass(frozen=True)
@@ -50,6 +54,7 @@ class PerceptionFrame:
     user: Skeleton | None = None  # the plausible skeleton picked as the user (select_user)
     camera_seq: int = -1
     capture_t: float = float("nan")
+    refused: str = ""  # why the camera frame was not used ("" when it was)
 
 
 class Perception:
@@ -71,7 +76,11 @@ class Perception:
         self.pose = SimulatedPoseEstimator(camera, avatar.body_id, self.config.pose, self.rng)
         self.gaze = SimulatedGazeEstimator(camera, self.config.gaze, self.rng)
         self._camera_seq = 0
+        self._last_used_seq = 0
         self._pad_seq = 0
+        period = world.skin.config.period_s
+        self.pad_max_age_s = self.config.pad_max_age_s if self.config.pad_max_age_s is not None else 2 * period
+        self.pads_problem = ""  # why the last pad reading was (partly) not used
 
     def poi_pixels(self) -> dict[str, np.ndarray]:
         """The scene's points of interest (those registered in the world) in pixels."""
@@ -97,6 +106,11 @@ class Perception:
         if delivered is None:  # no frame: nobody seen, no gaze
             return PerceptionFrame(t, [], NAN2.copy(), NAN2.copy(), self.poi_pixels(), None)
         scene: SceneCapture = delivered.value
+        refused = self._refusal(delivered, t)
+        if refused:  # a frame seen before or too old tells nothing about now: nobody, no gaze
+            return PerceptionFrame(t, [], NAN2.copy(), NAN2.copy(), self.poi_pixels(), None, scene.frame,
+                                   camera_seq=delivered.seq, capture_t=delivered.capture_t, refused=refused)
+        self._last_used_seq = delivered.seq
         truth = self.pose.truth(scene.frame, scene.keypoints_world)
         pose = self.sensors.push("pose", Reading("pose", delivered.seq, delivered.capture_t,
                                                  self.pose.detect(scene.frame, truth)), t)
@@ -113,20 +127,41 @@ class Perception:
                                user=select_user(skeletons), camera_seq=delivered.seq,
                                capture_t=delivered.capture_t)
 
+    def _refusal(self, reading: Reading, t: float) -> str:
+        if reading.seq <= self._last_used_seq:
+            return f"camera frame {reading.seq} seen before"
+        age = t - reading.capture_t
+        if not age <= self.config.camera_max_age_s:
+            return f"camera frame {age:.2f} s old"
+        return ""
+
     def read_pads(self) -> Reading | None:
         """The pads' held values through the pad chain (None: the reading was lost)."""
         skin = self.world.skin
         self._pad_seq += 1
-        reading = Reading("pads", self._pad_seq, self.world.t, PadValues(skin.values(), tuple(skin.sensor_names)))
+        capture_t = np.array([skin.last_refresh_t[side] for side in skin.sensor_sides])
+        reading = Reading("pads", self._pad_seq, self.world.t,
+                          PadValues(skin.values(), tuple(skin.sensor_names), capture_t))
         return self.sensors.push("pads", reading, self.world.t)
+
+    def touch_values(self) -> np.ndarray:
+        """The pads as the pipeline gets them: NaN (unknown) for any pad whose reading was lost
+        or is older than ``pad_max_age_s``; ``pads_problem`` says why."""
+        pads = self.read_pads()
+        n = len(self.world.skin.sensor_names)
+        if pads is None:
+            self.pads_problem = "no pad reading"
+            return np.full(n, np.nan)
+        stale = ~(self.world.t - pads.value.capture_t <= self.pad_max_age_s)
+        self.pads_problem = f"{int(stale.sum())} pads older than {self.pad_max_age_s:.2f} s" if stale.any() else ""
+        return np.where(stale, np.nan, pads.value.values)
 
     def observe(self, frame=None) -> tuple[Observation, PerceptionFrame]:
         """This instant's pipeline observation (and what perception saw to make it; its
         ``user`` is the skeleton the observation's hands come from)."""
         seen = self.perceive(frame)
         skin = self.world.skin
-        pads = self.read_pads()
-        touch = pads.value.values if pads is not None else np.full(len(skin.sensor_names), np.nan)
+        touch = self.touch_values()
         observation = observation_for_user(seen.t, touch, skin.sensor_positions(), seen.user,
                                            seen.head_px, seen.gaze_px, seen.poi_px)
         return observation, seen

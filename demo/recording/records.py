@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import csv
 import math
-from dataclasses import dataclass, fields
+from dataclasses import MISSING, dataclass, fields
 from pathlib import Path
 from typing import IO, Iterable, Mapping
 
@@ -29,7 +29,9 @@ class FrameRecord:
     output, ``smoothed`` its 1 s window mean and ``intentional`` the decision (mean >= 0.5).
     ``raw_full`` / ``intentional_full`` are the full-feature classifier run beside it for the
     paper's comparison (NaN / None when not run). ``event`` is the scenario's latest event letter
-    at time ``t`` ("" before the first).
+    at time ``t`` ("" before the first). ``fault`` names the sensor faults acting at ``t``
+    (their specs joined by ``+``), ``problem`` why the frame could not be used ("" when it could:
+    a refused camera frame, stale pads, an error caught in the per-frame path).
     """
 
     t: float
@@ -53,6 +55,8 @@ class FrameRecord:
     ee_speed_mps: float
     force_n: float
     event: str
+    fault: str = ""
+    problem: str = ""
 
     def __post_init__(self) -> None:
         for name in ("t", "gamma", "d", "d_dot", "alpha", "alpha_dot", "smoothed", "raw_full",
@@ -73,9 +77,17 @@ class FrameRecord:
             raise ValueError(f"FrameRecord.safety must be one of {SAFETY_STATES}, got {self.safety!r}")
         if not isinstance(self.event, str) or any(c in self.event for c in ",\r\n"):
             raise ValueError(f"FrameRecord.event must be a short label such as 'C', got {self.event!r}")
+        for name in ("fault", "problem"):
+            object.__setattr__(self, name, one_line(getattr(self, name)))
 
 
 COLUMNS = tuple(f.name for f in fields(FrameRecord))
+_OPTIONAL_COLUMNS = frozenset(f.name for f in fields(FrameRecord) if f.default is not MISSING)
+
+
+def one_line(text) -> str:
+    """A free text as one CSV-safe field (no commas or line breaks)."""
+    return " ".join(str(text).replace(",", ";").split())
 _FLOAT_COLUMNS = frozenset(
     ("t", "gamma", "d", "d_dot", "alpha", "alpha_dot", "smoothed", "raw_full",
      "ee_x_m", "ee_y_m", "ee_z_m", "ee_speed_mps", "force_n")
@@ -175,10 +187,10 @@ def read_frames_csv(path: str | Path) -> list[FrameRecord]:
         header = next(reader, None)
         if header is None:
             raise ValueError(f"{path}: empty file, expected a header with columns {', '.join(COLUMNS)}")
-        missing = [c for c in COLUMNS if c not in header]
+        missing = [c for c in COLUMNS if c not in header and c not in _OPTIONAL_COLUMNS]
         if missing:
             raise ValueError(f"{path}, line 1: missing column(s) {', '.join(missing)}")
-        index = {name: header.index(name) for name in COLUMNS}
+        index = {name: header.index(name) for name in COLUMNS if name in header}
         records = []
         for row in reader:
             where = f"{path}, line {reader.line_num}"

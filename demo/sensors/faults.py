@@ -17,10 +17,12 @@ from pipeline.errors import InputError
 
 @dataclass(frozen=True)
 class PadValues:
-    """The pads stream's payload: one touch value per pad, named by its URDF link."""
+    """The pads stream's payload: one touch value per pad, named by its URDF link, and when
+    each was last read (its arm's last refresh)."""
 
     values: np.ndarray
     names: tuple[str, ...]
+    capture_t: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -119,7 +121,7 @@ class PadStuck(Fault):
             raise InputError(f"fault {self.spec!r}: no pad named {self.pad!r} (pads are URDF links such as {names[0]!r})")
         values = reading.value.values.copy()
         values[names.index(self.pad)] = self.value
-        return reading.with_value(PadValues(values, names))
+        return reading.with_value(PadValues(values, names, reading.value.capture_t))
 
 
 @dataclass(frozen=True)
@@ -183,6 +185,16 @@ def parse_fault(spec: str) -> Fault:
         raise InputError(f"fault {spec!r}: expected {usage}")
     t0, t1 = parse_window(spec, window) if at else (-math.inf, math.inf)
     return kind.make(*params, t0=t0, t1=t1, spec=text)
+
+
+def check_targets(faults, pad_names) -> None:
+    """Every pad a fault names must exist: a typo is an error before the run, not a silent no-op."""
+    for fault in faults:
+        pad = getattr(fault, "pad", None)
+        if pad is not None and pad not in pad_names:
+            near = [n for n in pad_names if n.split("_")[:2] == pad.split("_")[:2]] or list(pad_names)[:3]
+            raise InputError(f"fault {fault.spec!r}: no pad named {pad!r}; pads are URDF links such as "
+                             f"{', '.join(near[:4])}")
 
 
 def fault_help() -> str:

@@ -81,7 +81,7 @@ def test_reset_with_the_same_seed_gives_the_same_frames_and_another_seed_others(
 
 
 def test_faults_join_through_the_config_no_monkeypatching():
-    faults = (parse_fault("camera_drop@1.5-2.5"), parse_fault("pad_stuck_on:left_wrist_40_sensor@0-1"))
+    faults = (parse_fault("camera_drop@1.5-2.5"), parse_fault("pad_stuck_on:right_wrist_18_sensor@0-1"))
     with CellEnv(SHORT, config(case=Case.SAFETY_OFF, faults=faults)) as env:
         frames = run(env)
     records = [info["record"] for _, info in frames]
@@ -90,6 +90,11 @@ def test_faults_join_through_the_config_no_monkeypatching():
     assert dropped and not any(r.valid for r in dropped) and all(np.isnan(r.alpha) for r in dropped)
     assert all(s.camera_frame is None for s, r in zip(seen, records) if 1.5 <= r.t < 2.5 - 1e-9)
     assert any(r.valid for r in records if r.t >= 2.5)
-    # the stuck pad reads a touch before the hand gets there: gamma' = 1 and Case 2 yields
-    early = [r for r in records if r.t < 0.3]
-    assert all(r.gamma == 1.0 and r.stiffness == "compliant" for r in early)
+    # before 0.2 s the left arm has not been read yet: unknown pads, an invalid frame, stiff
+    first = [r for r in records if r.t < 0.2 - 1e-9]
+    assert first and all(np.isnan(r.gamma) and not r.valid and r.stiffness == "stiff" for r in first)
+    assert all("pads older than" in r.problem for r in first)
+    # then the stuck pad reads a touch before the hand gets there: gamma' = 1 and Case 2 yields
+    stuck = [r for r in records if 0.2 <= r.t < 1.0 - 1e-9]
+    assert stuck and all(r.gamma == 1.0 and r.stiffness == "compliant" for r in stuck)
+    assert all(r.fault == "pad_stuck_on:right_wrist_18_sensor@0-1" for r in stuck)

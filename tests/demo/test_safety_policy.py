@@ -6,8 +6,8 @@ from demo.safety import CASE_STEMS, CASES, SAFETY_SWITCHES, Case, arm_compliant
 
 @pytest.mark.parametrize("intentional", [True, False])
 @pytest.mark.parametrize("touched", [True, False])
-def test_case1_follows_the_smoothed_decision(intentional, touched):
-    assert arm_compliant(Case.SAFETY_ON, intentional, touched) is intentional
+def test_case1_yields_only_to_an_intentional_touch(intentional, touched):
+    assert arm_compliant(Case.SAFETY_ON, intentional, touched) is (intentional and touched)
 
 
 @pytest.mark.parametrize("intentional", [True, False])

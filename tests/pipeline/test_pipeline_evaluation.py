@@ -12,7 +12,7 @@ from pipeline.models import MODEL_NAMES, make_classifier, make_pipeline
 
 
 def test_metrics_of_the_papers_knn11_row():
-    # kNN-11, TS+HP+GA+GS (METHOD.md): the printed "Recl" is specificity, "F1" its harmonic mean.
+    # kNN-11, TS+HP+GA+GS (docs/method.md): the printed "Recl" is specificity, "F1" its harmonic mean.
     c = Confusion(tp=594, tn=2162, fp=146, fn=100)
     assert c.precision == pytest.approx(594 / 740)
     assert c.specificity == pytest.approx(2162 / 2308)

@@ -1,4 +1,4 @@
-"""Per-frame features against numbers worked out by hand (paper eqs. 1-5, METHOD.md)."""
+"""Per-frame features against numbers worked out by hand (paper eqs. 1-5, docs/method.md)."""
 from __future__ import annotations
 
 import math

@@ -80,6 +80,9 @@ def test_hp_only_model_ignores_the_gaze_and_is_ungated():
 def test_sklearn_estimators_work_too_and_the_record_is_frozen():
     rec = recognizer(classifier=SVC(gamma="auto"))
     est = rec.update(observation(0.0))
+    assert est.raw == 1 and not est.intentional  # one frame never decides
+    for t in (0.1, 0.2, 0.3, 0.4, 0.5):  # 6 of a 10-frame window
+        est = rec.update(observation(t))
     assert est.raw == 1 and est.intentional
     with pytest.raises(dataclasses.FrozenInstanceError):
         est.raw = 0

@@ -1,4 +1,4 @@
-"""The 1 s moving window: by time, threshold 0.5, missing frames count as unintentional."""
+"""The 1 s moving window: by time, above 0.5, missing frames and missing history count as 0."""
 from __future__ import annotations
 
 import math
@@ -27,12 +27,13 @@ def test_frame_exactly_one_window_old_is_out():
     assert smoother.update(1.0, 0).mean == 0.0  # t = 0.0 is one window old
 
 
-def test_threshold_is_inclusive_and_configurable():
-    t, raw = [0.0, 0.25, 0.5, 0.75], [1, 1, 0, 0]
-    _, intentional = smooth_series(t, raw)
-    assert intentional[-1] is True  # mean 0.5 >= 0.5
-    _, intentional = smooth_series(t, raw, SmoothingConfig(threshold=0.6))
-    assert intentional[-1] is False
+def test_a_tie_is_doubt_and_the_threshold_is_configurable():
+    t, raw = [0.0, 0.25, 0.5, 0.75, 1.0], [1, 1, 1, 0, 0]
+    means, intentional = smooth_series(t, raw)
+    assert means[-2] == 0.75 and intentional[-2] is True
+    assert means[-1] == 0.5 and intentional[-1] is False  # 2 of 4: not above 0.5, stiff
+    _, intentional = smooth_series(t, raw, SmoothingConfig(threshold=0.8))
+    assert intentional[-2] is False
     means, _ = smooth_series(t, raw, SmoothingConfig(window_s=0.5))
     assert means[-1] == 0.0  # only 0.5 and 0.75 left
 
@@ -40,9 +41,21 @@ def test_threshold_is_inclusive_and_configurable():
 @pytest.mark.parametrize("missing", [None, math.nan, math.inf, "x", 0.7])
 def test_missing_or_non_finite_output_counts_as_unintentional(missing):
     smoother = MovingWindowSmoother()
-    smoother.update(0.0, 1)
-    out = smoother.update(0.25, missing)
-    assert out.mean == 0.5
+    for t in (0.0, 0.25, 0.5, 0.75):
+        smoother.update(t, 1)
+    out = smoother.update(1.0, missing)  # the window holds 0.25 ... 1.0
+    assert out.mean == 0.75
+
+
+def test_history_the_window_does_not_have_counts_as_unintentional():
+    """At the start no single frame decides: the missing part of the window counts as 0."""
+    means, intentional = smooth_series([0.0, 0.25, 0.5, 0.75, 1.0], [1, 1, 1, 1, 1])
+    assert means == [0.0, 0.5, 0.75, 1.0, 1.0]  # 1 of a whole window, 2 of 4, 3 of 4, ...
+    assert intentional == [False, False, True, True, True]
+    # at 10 Hz the first intentional frame comes as soon as 6 of the window's 10 are ones
+    t = [0.1 * i for i in range(12)]
+    _, intentional = smooth_series(t, [1] * 12)
+    assert intentional.index(True) == 5
 
 
 def test_a_brief_gaze_flick_is_hidden():
@@ -50,7 +63,7 @@ def test_a_brief_gaze_flick_is_hidden():
     t = [i * 0.25 for i in range(24)]
     raw = [0 if ti == 3.0 else 1 for ti in t]
     _, intentional = smooth_series(t, raw)
-    assert raw.count(0) == 1 and all(intentional)
+    assert raw.count(0) == 1 and all(intentional[2:])  # from the first half-full window on
 
 
 def test_bad_time_and_config():

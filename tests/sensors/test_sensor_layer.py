@@ -62,7 +62,7 @@ def test_a_fault_refuses_a_stream_it_does_not_act_on():
 
 def test_pad_stuck_sets_one_named_pad_and_names_an_unknown_one():
     names = ("right_wrist_18_sensor", "left_wrist_40_sensor")
-    reading = Reading("pads", 1, 0.0, PadValues(np.zeros(2), names))
+    reading = Reading("pads", 1, 0.0, PadValues(np.zeros(2), names, np.zeros(2)))
     out = SensorChain("pads", [parse_fault("pad_stuck_on:left_wrist_40_sensor")]).push(reading, 0.0)
     assert out.value.values.tolist() == [0.0, 1.0] and reading.value.values.tolist() == [0.0, 0.0]
     with pytest.raises(ValueError, match="no pad named 'nose_sensor'"):

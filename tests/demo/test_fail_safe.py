@@ -1,0 +1,151 @@
+"""Fail-safe at every boundary: a frozen or stale frame, a bad observation, an exception in the
+classifier, a stalled pipeline. Each makes its frame unintentional and the arm stiff, is counted,
+and the case goes on."""
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from demo.case import CaseConfig
+from demo.demonstration import CaseJob, run_one_case
+from demo.env import CellEnv
+from demo.recording.records import read_frames_csv
+from demo.safety import Case
+from demo.scenarios import Scenario
+from demo.script import Script
+from pipeline.runtime import IntentionRecognizer
+
+
+def grasp_and_guide(seed: int) -> Script:
+    return (Script(seed)
+            .at(0.0).stand_at((1.2, -0.3), yaw=math.radians(-171)).look_at("workpiece")
+            .at(0.3).reach("right", "right_wrist", duration=1.0)
+            .at(1.4).grasp("right")
+            .at(1.6).guide("right", velocity=(0.012, 0.0, 0.0), duration=3.0)
+            .end_at(5.0))
+
+
+GUIDE = Scenario("guide", "Grasp and guide", grasp_and_guide, build="male_p50")
+
+
+class AlwaysIntentional:
+    """A classifier that trusts every touch: the stop must come from the fail-safe, not from it."""
+
+    def predict_one(self, x) -> int:
+        return 1
+
+
+class RaisingClassifier(AlwaysIntentional):
+    def __init__(self, window):
+        self.window, self.t = window, None
+
+    def predict_one(self, x) -> int:
+        if self.window[0] <= self.t < self.window[1]:
+            raise RuntimeError("classifier crashed")
+        return 1
+
+
+def env_with(classifier, **config):
+    env = CellEnv(GUIDE, CaseConfig(video=None, progress=False, physics_hz=250.0, **config))
+    env.recognizer = IntentionRecognizer(classifier, "all", None)
+    return env
+
+
+def frames(env, before_step=None):
+    env.reset()
+    out = []
+    while True:
+        if before_step is not None:
+            before_step(env)
+        _, _, terminated, _, info = env.step()
+        out.append(info["record"])
+        if terminated:
+            return out
+
+
+def test_the_trusting_classifier_makes_the_arm_follow_the_guided_touch():
+    with env_with(AlwaysIntentional()) as env:
+        records = frames(env)
+    assert any(r.stiffness == "compliant" for r in records if r.t > 2.0)  # the baseline the tests below break
+
+
+def test_an_exception_in_the_classifier_stiffens_that_frame_and_the_case_goes_on():
+    classifier = RaisingClassifier((2.5, 3.0))
+    with env_with(classifier) as env:
+        records = frames(env, before_step=lambda e: setattr(classifier, "t", e.world.t))
+        errors = list(env.errors)
+    failed = [r for r in records if 2.5 <= r.t < 3.0 - 1e-9]
+    assert len(failed) == 5 and len(errors) == 5
+    assert all(r.stiffness == "stiff" and not r.valid and r.raw == 0 for r in failed)
+    assert all("RuntimeError: classifier crashed" in r.problem for r in failed)
+    assert records[-1].t == pytest.approx(5.0)  # the run went on to the end
+    assert any(r.stiffness == "compliant" for r in records if r.t > 3.6)  # and recovered
+
+
+@pytest.mark.parametrize("break_observation, message", [
+    (lambda o, t: replace(o, t=0.0), "must increase"),              # a repeated old time stamp
+    (lambda o, t: replace(o, t=math.nan), "finite"),                 # a NaN time stamp
+    (lambda o, t: replace(o, touch=o.touch[:40], sensor_positions=o.sensor_positions[:40]), "sensors changed"),
+    (lambda o, t: replace(o, poi_px={}), "poi"),                     # a point of interest missing
+])
+def test_a_malformed_observation_is_an_unintentional_frame_not_a_crash(break_observation, message):
+    with env_with(AlwaysIntentional()) as env:
+        observe = env.perception.observe
+
+        def broken(frame=None):
+            observation, seen = observe(frame)
+            if 2.5 <= observation.t < 3.0 - 1e-9:
+                observation = break_observation(observation, observation.t)
+            return observation, seen
+
+        env.perception.observe = broken
+        records = frames(env)
+    bad = [r for r in records if 2.5 <= r.t < 3.0 - 1e-9]
+    assert bad and all(r.stiffness == "stiff" and not r.valid for r in bad)
+    assert all(message in r.problem.lower() or message in r.problem for r in bad), bad[0].problem
+    assert records[-1].t == pytest.approx(5.0)
+
+
+def test_an_infinite_hand_is_unknown_not_far():
+    with env_with(AlwaysIntentional()) as env:
+        observe = env.perception.observe
+
+        def far_hands(frame=None):
+            observation, seen = observe(frame)
+            if observation.t >= 2.5:
+                observation = replace(observation, hand_left=np.full(3, np.inf), hand_right=np.full(3, np.inf))
+            return observation, seen
+
+        env.perception.observe = far_hands
+        records = frames(env)
+    touched = [r for r in records if r.t >= 2.5 and r.gamma == 1.0]
+    assert touched and all(not r.valid and math.isnan(r.d) and r.raw == 0 for r in touched)
+    assert all(r.stiffness == "stiff" for r in touched if r.t >= 3.0)  # once the window has emptied
+
+
+def test_the_watchdog_stiffens_an_arm_left_compliant_without_a_fresh_estimate():
+    env = CellEnv(GUIDE, CaseConfig(video=None, progress=False, physics_hz=250.0, watchdog_s=0.05))
+    with env:
+        env.reset()
+        modes = []
+        terminated = False
+        while not terminated:  # a policy that keeps asking for compliance, on invalid frames only
+            _, _, terminated, _, info = env.step(compliant=True)
+            modes.append(env.world.controller.mode)
+        assert env.watchdog_trips > 0 and modes.count("stiff") > 0.9 * len(modes)
+
+
+def test_a_frozen_camera_during_the_distraction_does_not_defeat_the_stop(tmp_path):
+    """Issue finding 1: the last frame again, with fresh stamps, from 11.0 to 15.5 s."""
+    _, _, summary, _ = run_one_case(CaseJob("distracted_guidance", Case.SAFETY_ON, tmp_path, video=False,
+                                            faults=("camera_freeze@11-15.5",)))
+    assert summary["tool_workpiece_contact"] is False
+    records = read_frames_csv(tmp_path / "distracted_guidance" / "case1_frames.csv")
+    frozen = [r for r in records if 11.05 < r.t < 15.5 - 1e-9]
+    assert frozen and all(not r.valid and "seen before" in r.problem for r in frozen)
+    assert all(r.fault == "camera_freeze@11-15.5" for r in frozen)
+    assert all(r.stiffness == "stiff" for r in frozen if r.t > 11.6)
+    assert summary["invalid_frames"] >= len(frozen) and summary["faults"] == ["camera_freeze@11-15.5"]
