@@ -88,3 +88,49 @@ def test_same_mode_keeps_q_desired(world):
         world.controller.set_mode("floppy")
     with pytest.raises(ValueError):
         ControllerConfig(initial_mode="floppy")
+
+
+def test_the_effort_clip_acts_on_the_impedance_and_not_on_the_gravity_compensation(world):
+    ctrl = world.controller
+    q, qd = world.robot.joint_states()
+    bias = np.full(len(q), 5.0)  # a compensation torque, to be kept whole
+    ctrl.set_desired(q + 1.0)  # one radian off with stiff springs: far beyond every effort
+    tau = ctrl.torque(q, qd, bias)
+    arm = world.robot.dof_slice("right")
+    assert np.allclose((tau - bias)[arm], world.robot.effort_limits[arm])  # saturated, positive
+    # clipping the sum instead would lose the compensation where the effort is reached
+    assert np.all(tau[arm] > world.robot.effort_limits[arm])
+
+
+def test_a_hard_push_saturates_the_stiff_arm_at_its_efforts_and_never_beyond(world):
+    world.add_pre_step_hook(_push_tip(np.array([0.0, 0.0, -400.0])))
+    ctrl, robot = world.controller, world.robot
+    reached = np.zeros(len(robot.effort_limits), dtype=bool)
+    for _ in range(100):
+        q, qd = robot.joint_states()
+        bias = np.asarray(p.calculateInverseDynamics(robot.body_id, q.tolist(), qd.tolist(), [0.0] * len(q),
+                                                     physicsClientId=world.client))
+        world.step(1)
+        impedance = ctrl.last_torque - bias
+        assert np.all(np.abs(impedance) <= robot.effort_limits + 1e-6)
+        reached |= np.isclose(np.abs(impedance), robot.effort_limits)
+    assert reached[robot.dof_slice("right")].any()  # the clip really acted
+
+
+def test_stiffening_resets_q_desired_and_ramps_the_gains_up(world):
+    ctrl = world.controller
+    ctrl.set_mode("compliant")
+    world.add_pre_step_hook(_push_tip(PUSH_N))
+    world.step(400)  # the soft arm has moved well away from where it started
+    assert np.abs(world.robot.q() - ctrl.q_desired).max() > 0.05
+    ctrl.set_mode("stiff")
+    assert np.array_equal(ctrl.q_desired, world.robot.q())  # hold here, do not yank back
+    arm = world.robot.dof_slice("right")
+    stiff, soft = np.array(GAIN_PRESETS["stiff"].kp), np.array(GAIN_PRESETS["compliant"].kp)
+    world.step(1)
+    assert np.all(ctrl.kp[arm] > soft) and np.all(ctrl.kp[arm] < stiff)  # ramping, not jumped
+    world.step(int(round(ctrl.config.switch_ramp_s / world.dt)) + 1)
+    assert np.allclose(ctrl.kp[arm], stiff)
+    start = world.pois.position("tool_tip")
+    world.step(500)
+    assert np.linalg.norm(world.pois.position("tool_tip") - start) < 0.02  # and then it holds

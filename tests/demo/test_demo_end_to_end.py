@@ -20,10 +20,16 @@ from demo.recording.records import read_frames_csv
 
 
 @pytest.fixture(scope="module")
-def guidance(tmp_path_factory):
+def guidance_dir(tmp_path_factory):
     out = tmp_path_factory.mktemp("guidance")
-    return {case.file_stem: run_one_case(CaseJob("distracted_guidance", case, out, video=False))[2]
-            for case in CASES}
+    summaries = {case.file_stem: run_one_case(CaseJob("distracted_guidance", case, out, video=False))[2]
+                 for case in CASES}
+    return out, summaries
+
+
+@pytest.fixture(scope="module")
+def guidance(guidance_dir):
+    return guidance_dir[1]
 
 
 def test_case2_hits_the_workpiece_and_case1_does_not(guidance):
@@ -43,7 +49,14 @@ def test_case1_stiffens_and_regains_within_a_second(guidance):
 
 def test_smoothing_hides_the_gaze_switches(guidance):
     assert guidance["case1"]["raw_flips_hidden"] >= 1
-    assert guidance["case1"]["frame_accuracy"] > 0.7
+
+
+def test_the_method_beats_a_touch_only_rule_on_the_same_frames(guidance_dir):
+    """A touch-only rule (intentional whenever a pad reads a touch) scores about 0.79 here."""
+    out, summaries = guidance_dir
+    records = read_frames_csv(out / "distracted_guidance" / "case1_frames.csv")
+    touch_only = sum((r.gamma == 1.0) == r.ground_truth for r in records) / len(records)
+    assert summaries["case1"]["frame_accuracy"] > touch_only + 0.05
 
 
 def test_body_collision_is_never_intentional_and_the_stiff_arm_holds(tmp_path):
