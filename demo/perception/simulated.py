@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from demo.sensors import Reading, SensorSuite
-from demo.sensors.faults import GazeEstimate, PadValues, SceneCapture
+from demo.sensors.payloads import GazeEstimate, PadValues, SceneCapture
 from pipeline.observation import NAN2, Observation
 from pipeline.perception_input import observation_for_user, select_user
 from pipeline.skeleton import Skeleton

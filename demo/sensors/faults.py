@@ -11,38 +11,9 @@ from typing import Callable
 
 import numpy as np
 
+from .payloads import GazeEstimate, PadValues
 from .stream import Fault, Reading
 from pipeline.errors import InputError
-
-
-@dataclass(frozen=True)
-class PadValues:
-    """The pads stream's payload: one touch value per pad, named by its URDF link, and when
-    each was last read (its arm's last refresh)."""
-
-    values: np.ndarray
-    names: tuple[str, ...]
-    capture_t: np.ndarray
-
-
-@dataclass(frozen=True)
-class SceneCapture:
-    """The camera stream's payload: the rendered frame and what the scene was when it was taken
-    (the simulated detectors read the true pose of that instant, so a frozen or late frame
-    carries its own old pose)."""
-
-    frame: object  # demo.cell.camera.CameraFrame
-    keypoints_world: np.ndarray  # (25, 3)
-    head_centre: np.ndarray  # (3,)
-    gaze_direction: np.ndarray  # (3,)
-
-
-@dataclass(frozen=True)
-class GazeEstimate:
-    """The gaze stream's payload: head centre H and gaze point G in pixels (NaN: no estimate)."""
-
-    head_px: np.ndarray
-    gaze_px: np.ndarray
 
 
 # --- camera -----------------------------------------------------------------------------------
@@ -74,6 +45,33 @@ class CameraFreeze(Fault):
         self._held = None
 
 
+@dataclass
+class CameraDelay(Fault):
+    """Frames arrive ``delay_s`` late: what is delivered at t was captured at t - delay_s."""
+
+    delay_s: float = 0.5
+    stream = "camera"
+    _queue: list = field(default_factory=list, repr=False)
+
+    def apply(self, reading, t, rng):
+        self._queue.append(reading)
+        delayed = _newest_captured_by(self._queue, t - self.delay_s)  # also drops what is too old to matter
+        return delayed if self.active(t) else reading
+
+    def reset(self) -> None:
+        self._queue.clear()
+
+
+def _newest_captured_by(queue: list, t_limit: float):
+    """The newest reading captured at or before t_limit (None: nothing that old yet); drops older ones."""
+    ready = [i for i, r in enumerate(queue) if r.capture_t <= t_limit + 1e-9]
+    if not ready:
+        return None
+    newest = ready[-1]
+    del queue[:newest]
+    return queue[0]
+
+
 # --- pose -------------------------------------------------------------------------------------
 @dataclass
 class KeypointJitter(Fault):
@@ -92,6 +90,73 @@ class KeypointJitter(Fault):
         return reading.with_value(jittered)
 
 
+@dataclass
+class KeypointJump(Fault):
+    """One keypoint lifted ``lift_m`` metres toward the overhead camera, as when it is hidden and
+    the depth image puts it on whatever is in front (the paper's wrist jumping onto the arm)."""
+
+    part: str = "right_wrist"
+    lift_m: float = 0.64
+    stream = "pose"
+
+    def apply(self, reading, t, rng):
+        if not self.active(t):
+            return reading
+        from pipeline.skeleton import KEYPOINT_INDEX, Skeleton
+
+        k = KEYPOINT_INDEX[self.part]
+        out = []
+        for s in reading.value:
+            points = s.points.copy()
+            points[k, 2] += self.lift_m
+            out.append(Skeleton(s.pixels, points, s.scores))
+        return reading.with_value(out)
+
+
+@dataclass
+class SpuriousSkeletons(Fault):
+    """``count`` small false skeletons per frame (centimetre limbs, as OpenPose's ghosts)."""
+
+    count: int = 3
+    stream = "pose"
+
+    def apply(self, reading, t, rng):
+        if not self.active(t):
+            return reading
+        from pipeline.skeleton import Skeleton
+
+        ghosts = []
+        for _ in range(self.count):
+            centre = rng.uniform((0.2, -1.0, 0.8), (1.4, 0.6, 1.6))
+            points = centre + rng.normal(0.0, 0.02, (25, 3))
+            pixels = rng.uniform((0.0, 0.0), (320.0, 240.0)) + rng.normal(0.0, 4.0, (25, 2))
+            ghosts.append(Skeleton(pixels, points, rng.uniform(0.1, 0.5, 25)))
+        return reading.with_value(list(reading.value) + ghosts)
+
+
+@dataclass
+class Bystander(Fault):
+    """A second full-size person near the robot, not interacting: a copy of the user's skeleton
+    moved ``offset_m`` along the table, fully detected, so the pipeline takes it for the user
+    (the worst case: the real user's touch is judged from a stranger's hands and gaze)."""
+
+    offset_m: tuple[float, float, float] = (-0.3, -0.9, 0.0)
+    offset_px: tuple[float, float] = (-70.0, 0.0)
+    stream = "pose"
+
+    def apply(self, reading, t, rng):
+        if not self.active(t) or not reading.value:
+            return reading
+        from pipeline.skeleton import Skeleton
+
+        user = max(reading.value, key=lambda s: s.n_detected)
+        detected = np.isfinite(user.points).all(axis=1)
+        fill = np.nanmean(user.points, axis=0) if detected.any() else np.zeros(3)
+        points = np.where(detected[:, None], user.points, fill) + np.asarray(self.offset_m)
+        pixels = np.where(detected[:, None], user.pixels, np.nanmean(user.pixels, axis=0)) + np.asarray(self.offset_px)
+        return reading.with_value(list(reading.value) + [Skeleton(pixels, points, np.full(25, 0.9))])
+
+
 # --- gaze -------------------------------------------------------------------------------------
 @dataclass
 class GazeLoss(Fault):
@@ -102,6 +167,22 @@ class GazeLoss(Fault):
             return reading
         nan2 = np.full(2, np.nan)
         return reading.with_value(GazeEstimate(nan2, nan2.copy()))
+
+
+@dataclass
+class GazeBias(Fault):
+    """The gaze direction rotated by ``angle_rad`` in the image plane (about H)."""
+
+    angle_rad: float = 0.5
+    stream = "gaze"
+
+    def apply(self, reading, t, rng):
+        if not self.active(t):
+            return reading
+        head, gaze = reading.value.head_px, reading.value.gaze_px
+        c, s = np.cos(self.angle_rad), np.sin(self.angle_rad)
+        v = gaze - head
+        return reading.with_value(GazeEstimate(head.copy(), head + np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])))
 
 
 # --- pads -------------------------------------------------------------------------------------
@@ -122,6 +203,47 @@ class PadStuck(Fault):
         values = reading.value.values.copy()
         values[names.index(self.pad)] = self.value
         return reading.with_value(PadValues(values, names, reading.value.capture_t))
+
+
+@dataclass
+class ArmBusDead(Fault):
+    """All pads of one arm stop refreshing: from the window on they keep their last values and
+    the time of their last reading, so they grow stale."""
+
+    side: str = "right"
+    stream = "pads"
+    _last: PadValues | None = field(default=None, repr=False)
+
+    def apply(self, reading, t, rng):
+        if not self.active(t):
+            self._last = reading.value
+            return reading
+        pads = reading.value
+        held = self._last if self._last is not None else PadValues(
+            np.zeros_like(pads.values), pads.names, np.full_like(pads.capture_t, -np.inf))
+        on_arm = np.array([n.startswith(self.side + "_") for n in pads.names])
+        return reading.with_value(PadValues(np.where(on_arm, held.values, pads.values), pads.names,
+                                            np.where(on_arm, held.capture_t, pads.capture_t)))
+
+    def reset(self) -> None:
+        self._last = None
+
+
+@dataclass
+class PadDelay(Fault):
+    """Pad readings arrive ``delay_s`` late: at t the pads read as they were at t - delay_s."""
+
+    delay_s: float = 0.5
+    stream = "pads"
+    _queue: list = field(default_factory=list, repr=False)
+
+    def apply(self, reading, t, rng):
+        self._queue.append(reading)
+        delayed = _newest_captured_by(self._queue, t - self.delay_s)  # also drops what is too old to matter
+        return delayed if self.active(t) else reading
+
+    def reset(self) -> None:
+        self._queue.clear()
 
 
 @dataclass(frozen=True)
@@ -148,17 +270,52 @@ def _positive(option: str, text: str) -> float:
     return value
 
 
+def _count(option: str, text: str) -> int:
+    if not text.isdigit() or int(text) < 1:
+        raise InputError(f"fault {option}: {text!r} must be a whole number >= 1")
+    return int(text)
+
+
+def _side(text: str) -> str:
+    if text not in ("left", "right"):
+        raise InputError(f"fault arm_bus_dead:SIDE: {text!r} must be left or right")
+    return text
+
+
+def _keypoint(option: str, text: str) -> str:
+    from pipeline.skeleton import KEYPOINT_INDEX
+
+    if text not in KEYPOINT_INDEX:
+        raise InputError(f"fault {option}: {text!r} is not a BODY_25 keypoint (e.g. right_wrist, nose)")
+    return text
+
+
 FAULTS: dict[str, FaultType] = {
     "camera_drop": FaultType("no camera frame delivered", (), lambda **w: CameraDrop(**w)),
     "camera_freeze": FaultType("the last frame delivered again, with a fresh time stamp", (),
                                lambda **w: CameraFreeze(**w)),
+    "camera_delay": FaultType("frames arrive S seconds late", ("S",),
+                              lambda d, **w: CameraDelay(delay_s=_positive("camera_delay:S", d), **w)),
+    "gaze_loss": FaultType("no gaze estimate", (), lambda **w: GazeLoss(**w)),
+    "gaze_bias": FaultType("gaze direction rotated by RAD in the image", ("RAD",),
+                           lambda a, **w: GazeBias(angle_rad=_float("gaze_bias:RAD", a), **w)),
+    "keypoint_jump": FaultType("a keypoint (BODY_25 name, e.g. right_wrist) lifted M metres onto what is in front",
+                               ("PART", "M"), lambda part, m, **w: KeypointJump(
+                                   part=_keypoint("keypoint_jump:PART", part), lift_m=_float("keypoint_jump:M", m), **w)),
     "keypoint_jitter": FaultType("Gaussian noise of M metres on every keypoint", ("M",),
                                  lambda m, **w: KeypointJitter(sigma_m=_positive("keypoint_jitter:M", m), **w)),
-    "gaze_loss": FaultType("no gaze estimate", (), lambda **w: GazeLoss(**w)),
+    "spurious_skeletons": FaultType("N small false skeletons per frame", ("N",),
+                                    lambda n, **w: SpuriousSkeletons(count=_count("spurious_skeletons:N", n), **w)),
+    "bystander": FaultType("a second full-size person near the robot, not interacting (taken for the user)", (),
+                           lambda **w: Bystander(**w)),
     "pad_stuck_on": FaultType("one pad (its URDF link name) forced on", ("NAME",),
                               lambda name, **w: PadStuck(pad=name, value=1.0, **w)),
     "pad_stuck_off": FaultType("one pad (its URDF link name) forced off", ("NAME",),
                                lambda name, **w: PadStuck(pad=name, value=0.0, **w)),
+    "arm_bus_dead": FaultType("all pads of one arm (left or right) stop refreshing", ("SIDE",),
+                              lambda side, **w: ArmBusDead(side=_side(side), **w)),
+    "pad_delay": FaultType("pad readings arrive S seconds late", ("S",),
+                           lambda d, **w: PadDelay(delay_s=_positive("pad_delay:S", d), **w)),
 }
 
 
