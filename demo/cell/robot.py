@@ -1,7 +1,10 @@
-"""Baxter in a PyBullet client: loading, names to indices, joint state, external forces."""
+"""Baxter in a PyBullet client: loading, names to indices, touch pads, joint state, external forces."""
 from __future__ import annotations
 
 import itertools
+import re
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
 
@@ -13,17 +16,58 @@ ARM_JOINT_SUFFIXES = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
 DEFAULT_URDF = Path(__file__).resolve().parents[2] / "urdf" / "baxter.urdf"
 BASE_POSITION_M = (0.0, 0.0, 0.924)  # torso origin above the floor, facing +x
 PAD_SUFFIX = "_sensor"
+# How urdf/generate_baxter.py names a pad: k is the sensor's index in the real recording.
+PAD_NAME = re.compile(r"^(?P<side>right|left)_(?P<link>\w+)_(?P<k>\d+)" + PAD_SUFFIX + "$")
 # Links that touch at the zero pose within this gap are treated as permanently overlapping.
 SELF_COLLISION_EXCLUSION_GAP_M = 0.002
 
 
+@dataclass(frozen=True)
+class TouchPad:
+    """One touch pad of the model: a thin box on a fixed joint, named ``<side>_<link>_<k>_sensor``,
+    its frame on the carrier link's surface with z along the outward normal."""
+
+    name: str
+    link_index: int  # the pad's own link
+    carrier: str     # the robot link the pad is fixed on, e.g. "right_upper_forearm"
+    side: str        # "right" or "left"
+    number: int      # k: the index of the sensor in the real recording
+    size_m: tuple[float, float, float]  # the box: side, side, thickness
+
+    @property
+    def thickness_m(self) -> float:
+        return self.size_m[2]
+
+
+def _touch_pad(name: str, link_index: int, sizes: dict[str, tuple[float, float, float]]) -> TouchPad:
+    match = PAD_NAME.match(name)
+    if match is None:
+        raise ValueError(f"pad link name '{name}' does not follow <side>_<link>_<k>{PAD_SUFFIX}")
+    if name not in sizes:
+        raise ValueError(f"pad link '{name}' has no collision box in the URDF")
+    side = match.group("side")
+    return TouchPad(name, link_index, f"{side}_{match.group('link')}", side, int(match.group("k")), sizes[name])
+
+
+def _pad_sizes(urdf_path: Path) -> dict[str, tuple[float, float, float]]:
+    """The collision box of every pad link, as written in the URDF: PyBullet hands a box's size
+    back through its collision margin, a few 1e-18 m off the file's numbers."""
+    sizes = {}
+    for link in ET.parse(urdf_path).getroot().iter("link"):
+        box = link.find("collision/geometry/box")
+        if link.get("name", "").endswith(PAD_SUFFIX) and box is not None:
+            sizes[link.get("name")] = tuple(float(v) for v in box.get("size").split())
+    return sizes
+
+
 class Robot:
-    """The Baxter multibody: name lookups, joint arrays, state and external forces.
+    """The Baxter multibody: name lookups, touch pads, joint arrays, state and external forces.
 
     Self-collision is on, minus the pairs of links that overlap or nearly touch at the zero
     pose (joint housings inside their neighbours, the fingers around the tool handle, the arm
     mounts inside the torso): those pairs are disabled once at load. The touch pads never collide
     (collision group and mask 0): they are sensors, queried with ``getClosestPoints``.
+    ``pads`` lists them in link order.
     """
 
     def __init__(self, client: int, urdf_path: Path | str = DEFAULT_URDF,
@@ -48,8 +92,11 @@ class Robot:
         self.lower_limits = np.array([infos[i][8] for i in act])
         self.upper_limits = np.array([infos[i][9] for i in act])
         self.effort_limits = np.array([infos[i][10] for i in act])
-        self.pad_link_indices = np.array(
-            [i for i, info in enumerate(infos) if info[12].decode().endswith(PAD_SUFFIX)], dtype=int)
+        sizes = _pad_sizes(urdf_path)
+        self.pads = tuple(_touch_pad(info[12].decode(), i, sizes) for i, info in enumerate(infos)
+                          if info[12].decode().endswith(PAD_SUFFIX))
+        self.pad_link_indices = np.array([pad.link_index for pad in self.pads], dtype=int)
+        self._pad_links = frozenset(pad.link_index for pad in self.pads)
         self._disable_default_motors()
         self._zero_link_damping()
         for link in self.pad_link_indices:
@@ -67,6 +114,13 @@ class Robot:
 
     def link_names(self) -> list[str]:
         return list(self._link_by_name)
+
+    def is_pad(self, link: int) -> bool:
+        return int(link) in self._pad_links
+
+    def pads_on(self, link: str) -> list[TouchPad]:
+        """The pads fixed on robot link ``link``, in link order (empty: none)."""
+        return [pad for pad in self.pads if pad.carrier == link]
 
     def links_fixed_to_base(self) -> list[int]:
         """The base (-1) and every link joined to it through fixed joints only: they never move."""
@@ -152,8 +206,7 @@ class Robot:
         saved = self.q()
         self.reset_q(np.zeros_like(saved))
         names = {i: n for n, i in self._link_by_name.items()}
-        pads = set(self.pad_link_indices.tolist())
-        shaped = [i for i in names if i not in pads and p.getCollisionShapeData(
+        shaped = [i for i in names if not self.is_pad(i) and p.getCollisionShapeData(
             self.body_id, i, physicsClientId=self.client)]
         excluded = []
         for a, b in itertools.combinations(shaped, 2):

@@ -8,7 +8,6 @@ instants, so the skin costs nearly nothing between them.
 """
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,7 +16,6 @@ import pybullet as p
 from .robot import ARM_SIDES, Robot
 
 N_SENSORS = 46
-_PAD_NAME = re.compile(r"^(right|left)_(\w+)_(\d+)_sensor$")
 ACTIVE_RGBA = (1.0, 0.15, 0.1, 1.0)
 IDLE_RGBA = (0.10, 0.30, 0.85, 1.0)
 
@@ -43,20 +41,13 @@ class TouchSkin:
         self.robot = robot
         self.config = config or TouchSkinConfig()
         self._client = robot.client
-        pads = []
-        for link in robot.pad_link_indices:
-            name = p.getJointInfo(robot.body_id, int(link), physicsClientId=self._client)[12].decode()
-            match = _PAD_NAME.match(name)
-            if match is None:
-                raise ValueError(f"pad link name '{name}' does not follow <side>_<link>_<k>_sensor")
-            pads.append((int(match.group(3)), name, int(link), match.group(1)))
-        pads.sort()
-        indices = [k for k, *_ in pads]
-        if indices != list(range(N_SENSORS)):
-            raise ValueError(f"robot pads must be numbered 0..{N_SENSORS - 1}, got {indices}")
-        self.sensor_names: list[str] = [name for _, name, _, _ in pads]
-        self.link_indices = np.array([link for _, _, link, _ in pads], dtype=int)
-        self.sensor_sides: list[str] = [side for *_, side in pads]
+        pads = sorted(robot.pads, key=lambda pad: pad.number)
+        numbers = [pad.number for pad in pads]
+        if numbers != list(range(N_SENSORS)):
+            raise ValueError(f"robot pads must be numbered 0..{N_SENSORS - 1}, got {numbers}")
+        self.sensor_names: list[str] = [pad.name for pad in pads]
+        self.link_indices = np.array([pad.link_index for pad in pads], dtype=int)
+        self.sensor_sides: list[str] = [pad.side for pad in pads]
         self._arm_rows = {s: np.array([i for i, side in enumerate(self.sensor_sides) if side == s])
                           for s in ARM_SIDES}
         self._held = np.zeros(N_SENSORS)

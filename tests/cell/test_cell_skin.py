@@ -10,10 +10,10 @@ SPHERE_RADIUS_M = 0.015
 
 def _sphere_at_pad(world: World, name: str, gap_m: float) -> int:
     """A static sphere `gap_m` off the pad's outer face, along the pad's normal."""
-    row = world.skin.sensor_names.index(name)
-    pos, orn = world.robot.link_pose(int(world.skin.link_indices[row]))
+    link = int(world.skin.link_indices[world.skin.sensor_names.index(name)])
+    pos, orn = world.robot.link_pose(link)
     normal = np.array(p.getMatrixFromQuaternion(orn)).reshape(3, 3)[:, 2]
-    thickness = 0.002
+    thickness = next(pad.thickness_m for pad in world.robot.pads if pad.link_index == link)
     center = pos + normal * (thickness + gap_m + SPHERE_RADIUS_M)
     col = p.createCollisionShape(p.GEOM_SPHERE, radius=SPHERE_RADIUS_M, physicsClientId=world.client)
     return p.createMultiBody(0.0, col, -1, center.tolist(), physicsClientId=world.client)

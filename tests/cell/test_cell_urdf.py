@@ -97,6 +97,34 @@ def test_pads_are_light_and_sit_on_the_robot_surface(robot):
         assert gaps and abs(min(gaps)) <= 2e-3
 
 
+def test_the_robot_lists_its_pads_by_carrier_link_with_their_size(robot):
+    assert len(robot.pads) == 46
+    for pad in robot.pads:
+        info = p.getJointInfo(robot.body_id, pad.link_index, physicsClientId=robot.client)
+        assert info[12].decode() == pad.name == f"{pad.carrier}_{pad.number}_sensor"
+        assert info[16] == robot.link_index(pad.carrier) and pad.carrier.startswith(pad.side)
+        assert robot.is_pad(pad.link_index) and pad in robot.pads_on(pad.carrier)
+        box = p.getCollisionShapeData(robot.body_id, pad.link_index, physicsClientId=robot.client)[0][3]
+        assert pad.size_m == pytest.approx(box, abs=1e-12)
+    assert {pad.thickness_m for pad in robot.pads} == {0.002}
+    assert [pad.number for pad in robot.pads_on("right_wrist")] == [16, 17, 18, 19]
+    assert robot.pads_on("right_gripper_base") == []
+    assert not robot.is_pad(robot.link_index("right_wrist")) and not robot.is_pad(-1)
+
+
+def test_a_pad_named_off_the_pattern_is_refused(tmp_path):
+    urdf = tmp_path / "bad_pad.urdf"
+    box = '<collision><geometry><box size="0.03 0.03 0.002"/></geometry></collision>'
+    urdf.write_text(f"""<robot name="r"><link name="base"/><link name="wrist_sensor">{box}</link>
+<joint name="j" type="fixed"><parent link="base"/><child link="wrist_sensor"/></joint></robot>""")
+    client = p.connect(p.DIRECT)
+    try:
+        with pytest.raises(ValueError, match="wrist_sensor.*does not follow"):
+            Robot(client, urdf)
+    finally:
+        p.disconnect(client)
+
+
 def test_no_self_contact_at_zero_and_ready_pose(robot):
     assert robot.excluded_self_collision_pairs, "zero-pose overlaps should have been excluded"
     for q in (np.zeros(len(robot.actuated_joint_indices)), ready_q(robot.actuated_joint_names)):
