@@ -1,18 +1,12 @@
 """The human avatar: a capsule-and-box body in PyBullet and the drive of its joints.
 
-Body: pelvis (the base), torso, neck, head, upper and lower arms, hands, thighs, shanks, feet,
-sized by a :class:`~demo.human.builds.BodyBuild`. Joints: neck yaw and pitch (hinges), ball-joint
-shoulders and wrists, hinge elbows, hips and knees (the legs swing when walking). Frames for
-the OpenPose BODY_25 keypoints ride on the links.
+The body (links, shapes, keypoint frames) is built in :mod:`demo.human.avatar_body`, sized by a
+:class:`~demo.human.builds.BodyBuild`; the pelvis servo and the joint motors are in
+:mod:`demo.human.avatar_drive`. :class:`Avatar` puts them together:
 
-How it moves:
-
-- The pelvis follows a planned pose through a fixed constraint whose force is capped
-  (``AvatarConfig.base_max_force_n``), steered one step ahead at a time so it approaches the
-  plan without overshoot (:meth:`Avatar.pre_step`): walking into the robot presses on it
+- The pelvis follows a planned pose with a capped force (:meth:`Avatar.set_base_target`,
+  :meth:`Avatar.pre_step`), the body's weight carried: walking into the robot presses on it
   through real contacts, with at most that force, and the robot pushes back.
-- The body's weight is carried by one upward force on the pelvis each step (the avatar is a
-  puppet that never falls), so the constraint's cap is the push force alone.
 - Contacts with the avatar are soft (``contact_stiffness_n_per_m``, about that of clothed
   human tissue), so a bump builds up over centimetres instead of as a rigid-body impulse.
 - Joints are position motors with force limits; the arms place the palm by closed-form inverse
@@ -25,146 +19,18 @@ This module knows nothing of scripts or worlds: :mod:`demo.human.person` drives 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 import pybullet as p
 
+from demo.human.avatar_body import create_body, head_centre_local, keypoint_frames, link_specs
+from demo.human.avatar_drive import AvatarConfig, JointMotors, PelvisServo
 from demo.human.avatar_ik import (axis_angle_matrix, cross, head_angles_to_look_at, matrix_to_quaternion,
-                            quaternion_to_matrix, rotation_matrix, solve_arm)
+                                  quaternion_to_matrix, rotation_matrix, solve_arm)
 from demo.human.builds import BodyBuild, BodyDimensions, get_build
 from pipeline.skeleton import BODY_25
 
 HANDS = ("left", "right")
-GRAVITY_M_S2 = 9.81
-
-SKIN = (0.87, 0.70, 0.58, 1.0)
-SHIRT = (0.20, 0.45, 0.70, 1.0)
-TROUSERS = (0.22, 0.22, 0.28, 1.0)
-SHOES = (0.10, 0.08, 0.06, 1.0)
-NOSE = (0.80, 0.58, 0.47, 1.0)
-EYES = (0.10, 0.10, 0.12, 1.0)
-
-
-@dataclass(frozen=True)
-class AvatarConfig:
-    """How the avatar's body is driven (forces in N, torques in N m, angles in rad)."""
-
-    base_max_force_n: float = 400.0      # cap of the pelvis constraint: enough to walk, not to crush
-    base_tracking_gain_per_s: float = 10.0  # pelvis approach rate to its planned pose (1/s)
-    base_constraint_erp: float = 0.2     # PyBullet's error reduction of multibody constraints
-    contact_stiffness_n_per_m: float = 8.0e3
-    contact_damping_n_s_per_m: float = 3.0e2
-    shoulder_max_torque_nm: float = 60.0
-    elbow_max_torque_nm: float = 40.0
-    wrist_max_torque_nm: float = 10.0
-    neck_max_torque_nm: float = 20.0
-    leg_max_torque_nm: float = 150.0
-    motor_position_gain: float = 0.3     # PyBullet position-motor gain (unitless, 0..1): arms, neck
-    leg_position_gain: float = 0.03      # the heavy legs limit-cycle at the arms' gain
-    neck_yaw_limits: tuple[float, float] = (-1.40, 1.40)
-    neck_pitch_limits: tuple[float, float] = (-0.70, 1.25)   # positive looks down (neck and eyes)
-    max_elbow_flexion: float = 2.5
-    max_wrist_bend: float = 1.2
-    floor_clearance_m: float = 0.005     # soles float this much above z = 0
-
-
-@dataclass(frozen=True)
-class _LinkSpec:
-    name: str
-    parent: str           # "pelvis" is the base
-    joint: int            # p.JOINT_*
-    axis: tuple[float, float, float]
-    origin: tuple[float, float, float]   # joint position in the parent link's frame
-    mass: float
-    shape: tuple          # ("capsule", radius, length, centre) | ("box", half_extents, centre)
-    colour: tuple
-
-
-def _head_centre_local(d: BodyDimensions) -> tuple[float, float, float]:
-    """Centre of the head in the head link's frame (the neck pitch axis): up and a bit forward."""
-    return (0.01 * d.stature, 0.0, d.head_centre_height - d.head_pitch_height)
-
-
-def _capsule(radius: float, segment: float, centre_z: float) -> tuple:
-    """A capsule along z covering ``segment`` (its caps reach into the neighbouring links)."""
-    return ("capsule", radius, max(segment - radius, 1e-3), (0.0, 0.0, centre_z))
-
-
-def _link_specs(d: BodyDimensions) -> list[_LinkSpec]:
-    """The kinematic tree in parent-before-child order. Frames: x forward, y left, z up."""
-    s = d.stature
-    torso_height = d.neck_base_height - d.pelvis_top_height
-    shoulder_z = d.shoulder_height - d.pelvis_top_height
-    neck_length = d.head_pitch_height - d.neck_base_height
-    head_centre = _head_centre_local(d)
-    head_cylinder = max(0.13 * s - 2 * d.head_radius, 1e-3)
-    specs = [
-        _LinkSpec("torso", "pelvis", p.JOINT_FIXED, (0, 0, 1), (0.0, 0.0, d.pelvis_top_height - d.hip_height),
-                  d.mass_torso, ("box", (d.torso_half_depth, d.torso_half_width, torso_height / 2),
-                                 (0.0, 0.0, torso_height / 2)), SHIRT),
-        _LinkSpec("neck", "torso", p.JOINT_REVOLUTE, (0, 0, 1), (0.0, 0.0, torso_height),
-                  0.3 * d.mass_head, _capsule(d.neck_radius, neck_length, neck_length / 2), SKIN),
-        _LinkSpec("head", "neck", p.JOINT_REVOLUTE, (0, 1, 0), (0.0, 0.0, neck_length),
-                  0.7 * d.mass_head, ("capsule", d.head_radius, head_cylinder, head_centre), SKIN),
-    ]
-    for side, sign in (("right", -1.0), ("left", 1.0)):
-        specs += [
-            _LinkSpec(f"{side}_upper_arm", "torso", p.JOINT_SPHERICAL, (0, 0, 1),
-                      (0.0, sign * d.shoulder_half_width, shoulder_z), d.mass_upper_arm,
-                      _capsule(d.upper_arm_radius, d.upper_arm, -d.upper_arm / 2), SHIRT),
-            _LinkSpec(f"{side}_lower_arm", f"{side}_upper_arm", p.JOINT_REVOLUTE, (0, -1, 0),
-                      (0.0, 0.0, -d.upper_arm), d.mass_forearm,
-                      _capsule(d.forearm_radius, d.forearm, -d.forearm / 2), SKIN),
-            _LinkSpec(f"{side}_hand", f"{side}_lower_arm", p.JOINT_SPHERICAL, (0, 0, 1),
-                      (0.0, 0.0, -d.forearm), d.mass_hand,
-                      _capsule(d.hand_radius, d.hand * 0.9, -d.hand * 0.45), SKIN),
-        ]
-    foot_half = (d.foot_length / 2, d.foot_half_width, d.ankle_height / 2)
-    for side, sign in (("right", -1.0), ("left", 1.0)):
-        specs += [
-            _LinkSpec(f"{side}_thigh", "pelvis", p.JOINT_REVOLUTE, (0, -1, 0),
-                      (0.0, sign * d.hip_half_width, 0.0), d.mass_thigh,
-                      _capsule(d.thigh_radius, d.thigh, -d.thigh / 2), TROUSERS),
-            _LinkSpec(f"{side}_shank", f"{side}_thigh", p.JOINT_REVOLUTE, (0, 1, 0),
-                      (0.0, 0.0, -d.thigh), d.mass_shank,
-                      _capsule(d.shank_radius, d.shank, -d.shank / 2), TROUSERS),
-            _LinkSpec(f"{side}_foot", f"{side}_shank", p.JOINT_FIXED, (0, 0, 1),
-                      (0.0, 0.0, -d.shank), d.mass_foot,
-                      ("box", foot_half, (0.25 * d.foot_length, 0.0, -d.ankle_height / 2)), SHOES),
-        ]
-    return specs
-
-
-def _keypoint_frames(d: BodyDimensions) -> dict[str, tuple[str, tuple[float, float, float]]]:
-    """BODY_25 keypoint -> (link name, offset in the link frame)."""
-    r = d.head_radius
-    cx, _, cz = _head_centre_local(d)
-    shoulder_z = d.shoulder_height - d.pelvis_top_height
-    fl, fw, ah = d.foot_length, d.foot_half_width, d.ankle_height
-    frames = {
-        "nose": ("head", (cx + r, 0.0, cz - 0.25 * r)),
-        "neck": ("torso", (0.0, 0.0, shoulder_z)),
-        "mid_hip": ("pelvis", (0.0, 0.0, 0.0)),
-    }
-    for side, sign in (("right", -1.0), ("left", 1.0)):
-        frames.update({
-            f"{side}_eye": ("head", (cx + 0.85 * r, sign * 0.35 * r, cz + 0.1 * r)),
-            f"{side}_ear": ("head", (cx, sign * r, cz)),
-            f"{side}_shoulder": ("torso", (0.0, sign * d.shoulder_half_width, shoulder_z)),
-            f"{side}_elbow": (f"{side}_lower_arm", (0.0, 0.0, 0.0)),
-            f"{side}_wrist": (f"{side}_hand", (0.0, 0.0, 0.0)),
-            f"{side}_hip": (f"{side}_thigh", (0.0, 0.0, 0.0)),
-            f"{side}_knee": (f"{side}_shank", (0.0, 0.0, 0.0)),
-            f"{side}_ankle": (f"{side}_foot", (0.0, 0.0, 0.0)),
-            f"{side}_heel": (f"{side}_foot", (-0.25 * fl, 0.0, -0.8 * ah)),
-            # big toe on the inner (medial) side: toward the midline
-            f"{side}_big_toe": (f"{side}_foot", (0.72 * fl, -sign * 0.4 * fw, -0.7 * ah)),
-            f"{side}_small_toe": (f"{side}_foot", (0.62 * fl, sign * 0.6 * fw, -0.7 * ah)),
-        })
-    missing = set(BODY_25) - set(frames)
-    assert not missing, missing
-    return frames
 
 
 class Avatar:
@@ -176,97 +42,23 @@ class Avatar:
         self.build = get_build(build)
         self.dims = BodyDimensions.from_build(self.build)
         self.config = config or AvatarConfig()
-        self._specs = _link_specs(self.dims)
-        self.link_names = ["pelvis"] + [s.name for s in self._specs]
+        specs = link_specs(self.dims)
+        self.link_names = ["pelvis"] + [s.name for s in specs]
         # PyBullet numbers the base -1 and the links from 0 in creation order.
-        self._index = {"pelvis": -1, **{s.name: i for i, s in enumerate(self._specs)}}
-        self.body_id = self._create_body()
+        self._index = {"pelvis": -1, **{s.name: i for i, s in enumerate(specs)}}
+        self.body_id = create_body(self.client, self.dims, specs, self.config.contact_stiffness_n_per_m,
+                                   self.config.contact_damping_n_s_per_m)
         self.mass = self.dims.total_mass
-        self._keypoint_frames = _keypoint_frames(self.dims)
-        self._keypoint_links = np.array([self._index[self._keypoint_frames[k][0]] for k in BODY_25])
-        self._keypoint_offsets = np.array([self._keypoint_frames[k][1] for k in BODY_25], dtype=float)
+        frames = keypoint_frames(self.dims)
+        self._keypoint_links = np.array([self._index[frames[k][0]] for k in BODY_25])
+        self._keypoint_offsets = np.array([frames[k][1] for k in BODY_25], dtype=float)
         self._links_for_keypoints = sorted({int(i) for i in self._keypoint_links if i >= 0})
 
-        self._base_z = self.dims.hip_height + self.config.floor_clearance_m
-        position, orientation = self._base_pose(xy, yaw)
-        p.resetBasePositionAndOrientation(self.body_id, position, orientation, physicsClientId=self.client)
-        self._constraint = p.createConstraint(
-            self.body_id, -1, -1, -1, p.JOINT_FIXED, [0, 0, 0], [0, 0, 0], position,
-            childFrameOrientation=orientation, physicsClientId=self.client)
-        p.changeConstraint(self._constraint, position, orientation, maxForce=self.config.base_max_force_n,
-                           physicsClientId=self.client)
-        self._dt = float(p.getPhysicsEngineParameters(physicsClientId=self.client)["fixedTimeStep"])
-        self.set_base_target(xy, yaw)
-        self._hinges = [self._index[n] for n in ("neck", "head", "right_lower_arm", "left_lower_arm",
-                                                 "right_thigh", "right_shank", "left_thigh", "left_shank")]
-        self._hinge_targets = {i: 0.0 for i in self._hinges}
-        self._balls = [self._index[n] for n in ("right_upper_arm", "right_hand", "left_upper_arm", "left_hand")]
-        self._ball_targets = {i: np.array([0.0, 0.0, 0.0, 1.0]) for i in self._balls}
-        self._motor_limits = self._motor_settings()
+        self._pelvis = PelvisServo(self.client, self.body_id, self.mass,
+                                   self.dims.hip_height + self.config.floor_clearance_m, self.config, xy, yaw)
+        self._motors = JointMotors(self.client, self.body_id, self._index, self.config)
         self._forearm_dir = {h: np.array([1.0, 0.0, 0.0]) for h in HANDS}  # body frame, for the wrist
         self.reset_pose(xy, yaw)
-
-    # ------------------------------------------------------------------ construction
-    def _create_body(self) -> int:
-        c = self.client
-        d = self.dims
-
-        def shapes(spec_shape, colour):
-            if spec_shape[0] == "capsule":
-                _, radius, length, centre = spec_shape
-                col = p.createCollisionShape(p.GEOM_CAPSULE, radius=radius, height=length,
-                                             collisionFramePosition=centre, physicsClientId=c)
-                vis = p.createVisualShape(p.GEOM_CAPSULE, radius=radius, length=length,
-                                          visualFramePosition=centre, rgbaColor=colour, physicsClientId=c)
-            else:
-                _, half, centre = spec_shape
-                col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, collisionFramePosition=centre,
-                                             physicsClientId=c)
-                vis = p.createVisualShape(p.GEOM_BOX, halfExtents=half, visualFramePosition=centre,
-                                          rgbaColor=colour, physicsClientId=c)
-            return col, vis
-
-        def head_shapes(spec_shape, colour):
-            # the head's visual carries a nose and eyes, so videos show where it looks
-            _, radius, length, centre = spec_shape
-            col = p.createCollisionShape(p.GEOM_CAPSULE, radius=radius, height=length,
-                                         collisionFramePosition=centre, physicsClientId=c)
-            cx, _, cz = centre
-            parts = [  # (type, radius, length, position, colour)
-                (p.GEOM_CAPSULE, radius, length, centre, colour),
-                (p.GEOM_SPHERE, 0.22 * radius, 0.0, (cx + 0.92 * radius, 0.0, cz - 0.2 * radius), NOSE),
-                (p.GEOM_SPHERE, 0.12 * radius, 0.0, (cx + 0.83 * radius, -0.35 * radius, cz + 0.12 * radius), EYES),
-                (p.GEOM_SPHERE, 0.12 * radius, 0.0, (cx + 0.83 * radius, 0.35 * radius, cz + 0.12 * radius), EYES),
-            ]
-            vis = p.createVisualShapeArray(
-                shapeTypes=[q[0] for q in parts], radii=[q[1] for q in parts], lengths=[q[2] for q in parts],
-                visualFramePositions=[q[3] for q in parts], rgbaColors=[q[4] for q in parts],
-                physicsClientId=c)
-            return col, vis
-
-        pelvis_half = (d.pelvis_half_depth, d.pelvis_half_width, 0.05 * d.stature)
-        base_col, base_vis = shapes(("box", pelvis_half, (0.0, 0.0, 0.01 * d.stature)), TROUSERS)
-        cols, viss = zip(*((head_shapes if s.name == "head" else shapes)(s.shape, s.colour) for s in self._specs))
-        index = {"pelvis": 0, **{s.name: i + 1 for i, s in enumerate(self._specs)}}  # createMultiBody: 0 = base
-        n = len(self._specs)
-        body = p.createMultiBody(
-            baseMass=d.mass_pelvis, baseCollisionShapeIndex=base_col, baseVisualShapeIndex=base_vis,
-            basePosition=[0, 0, d.hip_height],
-            linkMasses=[s.mass for s in self._specs],
-            linkCollisionShapeIndices=list(cols), linkVisualShapeIndices=list(viss),
-            linkPositions=[s.origin for s in self._specs], linkOrientations=[[0, 0, 0, 1]] * n,
-            linkInertialFramePositions=[[0, 0, 0]] * n, linkInertialFrameOrientations=[[0, 0, 0, 1]] * n,
-            linkParentIndices=[index[s.parent] for s in self._specs],
-            linkJointTypes=[s.joint for s in self._specs], linkJointAxis=[s.axis for s in self._specs],
-            physicsClientId=c)
-        for link in range(-1, n):  # the motors do the work; no velocity damping of their own
-            p.changeDynamics(body, link, linearDamping=0.0, angularDamping=0.0, lateralFriction=0.8,
-                             contactStiffness=self.config.contact_stiffness_n_per_m,
-                             contactDamping=self.config.contact_damping_n_s_per_m, physicsClientId=c)
-        return body
-
-    def _base_pose(self, xy, yaw: float):
-        return ([float(xy[0]), float(xy[1]), self._base_z], p.getQuaternionFromEuler([0.0, 0.0, float(yaw)]))
 
     def collide_only_with(self, body_ids) -> None:
         """Disable collisions with every body in the client except ``body_ids`` (e.g. the robot).
@@ -323,7 +115,7 @@ class Avatar:
     def head_centre(self) -> np.ndarray:
         """World position of the head's centre (the gaze estimator's H)."""
         pos, rot = self.link_pose("head")
-        return pos + rot @ np.array(_head_centre_local(self.dims))
+        return pos + rot @ np.array(head_centre_local(self.dims))
 
     def gaze_direction(self) -> np.ndarray:
         """Unit line of sight in the world: the head's +x axis (the eyes look straight ahead)."""
@@ -331,7 +123,7 @@ class Avatar:
 
     def _eye_offset(self) -> np.ndarray:
         """Midpoint of the eyes in the head frame (as the BODY_25 eye keypoints)."""
-        cx, _, cz = _head_centre_local(self.dims)
+        cx, _, cz = head_centre_local(self.dims)
         return np.array([cx + 0.85 * self.dims.head_radius, 0.0, cz + 0.1 * self.dims.head_radius])
 
     def keypoints_world(self) -> np.ndarray:
@@ -348,54 +140,27 @@ class Avatar:
 
     def reset_pose(self, xy, yaw: float) -> None:
         """Teleport to a standing pose at ``xy``/``yaw``, arms relaxed, head level."""
-        position, orientation = self._base_pose(xy, yaw)
-        p.resetBasePositionAndOrientation(self.body_id, position, orientation, physicsClientId=self.client)
-        p.resetBaseVelocity(self.body_id, [0, 0, 0], [0, 0, 0], physicsClientId=self.client)
-        self.set_base_target(xy, yaw)
-        for i in self._hinges:
-            self._hinge_targets[i] = 0.0
-            p.resetJointState(self.body_id, i, 0.0, 0.0, physicsClientId=self.client)
+        self._pelvis.teleport(xy, yaw)
+        self._motors.zero_hinges()
         for hand in HANDS:
             self.set_palm_target(hand, self.rest_palm_position(hand), apply=False)
-        for i in self._balls:
-            p.resetJointStateMultiDof(self.body_id, i, list(self._ball_targets[i]), [0, 0, 0],
-                                      physicsClientId=self.client)
-        for name in ("right_lower_arm", "left_lower_arm"):
-            i = self._index[name]
-            p.resetJointState(self.body_id, i, self._hinge_targets[i], 0.0, physicsClientId=self.client)
+        self._motors.snap_to_targets(("right_upper_arm", "right_hand", "left_upper_arm", "left_hand",
+                                      "right_lower_arm", "left_lower_arm"))
         self.apply_motors()
+
+    @property
+    def base_target(self) -> tuple[np.ndarray, float]:
+        """The pelvis's planned (xy, yaw) now."""
+        return self._pelvis.target
 
     def set_base_target(self, xy, yaw: float, velocity_xy=(0.0, 0.0), yaw_rate: float = 0.0) -> None:
         """Where the pelvis should be now (and how fast that point moves): :meth:`pre_step`
         tracks it."""
-        self.base_target = (np.array(xy, dtype=float), float(yaw))
-        self._base_target_rate = (np.array(velocity_xy, dtype=float), float(yaw_rate))
+        self._pelvis.set_target(xy, yaw, velocity_xy, yaw_rate)
 
     def pre_step(self) -> None:
-        """Carry the body's weight and steer the pelvis; call before every physics step.
-
-        The pelvis constraint is a stiff velocity servo up to its force cap; given a far target
-        it would push at the cap and swing through it undamped. So each step it is given a
-        target one step ahead along a velocity that closes the distance to the planned pose at
-        ``base_tracking_gain_per_s``: a first-order, damped approach. Blocked by the robot, the
-        pelvis presses with at most the cap.
-        """
-        pos, orn = p.getBasePositionAndOrientation(self.body_id, physicsClientId=self.client)
-        p.applyExternalForce(self.body_id, -1, [0.0, 0.0, self.mass * GRAVITY_M_S2], pos, p.WORLD_FRAME,
-                             physicsClientId=self.client)
-        gain, dt = self.config.base_tracking_gain_per_s, self._dt
-        (target_xy, target_yaw), (velocity_xy, yaw_rate) = self.base_target, self._base_target_rate
-        yaw = p.getEulerFromQuaternion(orn)[2]
-        yaw_error = (target_yaw - yaw + math.pi) % (2 * math.pi) - math.pi
-        # the constraint closes only its ERP's share of an error per step: lead by 1 / ERP
-        lead = dt / self.config.base_constraint_erp
-        step_x = (velocity_xy[0] + gain * (target_xy[0] - pos[0])) * lead
-        step_y = (velocity_xy[1] + gain * (target_xy[1] - pos[1])) * lead
-        step_z = gain * (self._base_z - pos[2]) * lead
-        carrot = [pos[0] + step_x, pos[1] + step_y, pos[2] + step_z]
-        upright = p.getQuaternionFromEuler([0.0, 0.0, yaw + (yaw_rate + gain * yaw_error) * lead])
-        p.changeConstraint(self._constraint, carrot, upright, maxForce=self.config.base_max_force_n,
-                           physicsClientId=self.client)
+        """Carry the body's weight and steer the pelvis; call before every physics step."""
+        self._pelvis.pre_step()
 
     def rest_palm_position(self, hand: str) -> np.ndarray:
         """World position of the palm with the arm hanging relaxed, slightly bent."""
@@ -441,9 +206,9 @@ class Avatar:
             forearm_rot = rot @ axis_angle_matrix((0.0, -1.0, 0.0), flexion)
             self._forearm_dir[side] = -forearm_rot[:, 2]
             wrist = _rotation_between_z_and(forearm_rot.T @ -along, self.config.max_wrist_bend)
-        self._ball_targets[self._index[f"{side}_upper_arm"]] = matrix_to_quaternion(rot)
-        self._ball_targets[self._index[f"{side}_hand"]] = wrist
-        self._hinge_targets[self._index[f"{side}_lower_arm"]] = flexion
+        self._motors.set_rotation(f"{side}_upper_arm", matrix_to_quaternion(rot))
+        self._motors.set_rotation(f"{side}_hand", wrist)
+        self._motors.set_angle(f"{side}_lower_arm", flexion)
         if apply:
             self.apply_motors()
         # where the palm lands with this solution, in the body frame
@@ -464,10 +229,7 @@ class Avatar:
                                       self.config.neck_pitch_limits)
 
     def set_head_angles(self, yaw: float, pitch: float, apply: bool = True) -> None:
-        lo, hi = self.config.neck_yaw_limits
-        self._hinge_targets[self._index["neck"]] = min(max(float(yaw), lo), hi)
-        lo, hi = self.config.neck_pitch_limits
-        self._hinge_targets[self._index["head"]] = min(max(float(pitch), lo), hi)
+        self._motors.set_neck(yaw, pitch)
         if apply:
             self.apply_motors()
 
@@ -479,41 +241,13 @@ class Avatar:
 
     def set_gait(self, phase: float, amplitude: float, apply: bool = True) -> None:
         """Swing the legs: ``phase`` (rad) advances with the distance walked, ``amplitude`` in rad."""
-        for side, offset in (("right", 0.0), ("left", math.pi)):
-            swing = math.sin(phase + offset)
-            self._hinge_targets[self._index[f"{side}_thigh"]] = amplitude * swing
-            # the knee bends while the leg swings forward
-            self._hinge_targets[self._index[f"{side}_shank"]] = 1.6 * amplitude * max(0.0, math.cos(phase + offset))
+        self._motors.set_gait(phase, amplitude)
         if apply:
             self.apply_motors()
 
-    def _motor_settings(self) -> dict[str, list]:
-        """Torque caps and gains of the motors, in the order apply_motors sends them (fixed)."""
-        c = self.config
-        torque = {
-            self._index["neck"]: c.neck_max_torque_nm, self._index["head"]: c.neck_max_torque_nm,
-            self._index["right_lower_arm"]: c.elbow_max_torque_nm, self._index["left_lower_arm"]: c.elbow_max_torque_nm,
-        }
-        shoulder = {self._index["right_upper_arm"], self._index["left_upper_arm"]}
-        return {
-            "hinge_forces": [torque.get(i, c.leg_max_torque_nm) for i in self._hinges],
-            "hinge_gains": [c.motor_position_gain if i in torque else c.leg_position_gain for i in self._hinges],
-            "ball_forces": [[c.shoulder_max_torque_nm if i in shoulder else c.wrist_max_torque_nm] * 3
-                            for i in self._balls],
-            "ball_gains": [c.motor_position_gain] * len(self._balls),
-        }
-
     def apply_motors(self) -> None:
         """Send the current joint targets to the position motors."""
-        limits = self._motor_limits
-        p.setJointMotorControlArray(
-            self.body_id, self._hinges, p.POSITION_CONTROL,
-            targetPositions=[self._hinge_targets[i] for i in self._hinges],
-            forces=limits["hinge_forces"], positionGains=limits["hinge_gains"], physicsClientId=self.client)
-        p.setJointMotorControlMultiDofArray(
-            self.body_id, self._balls, p.POSITION_CONTROL,
-            targetPositions=[list(self._ball_targets[i]) for i in self._balls],
-            forces=limits["ball_forces"], positionGains=limits["ball_gains"], physicsClientId=self.client)
+        self._motors.apply()
 
     # ------------------------------------------------------------------ contacts
     def contact_force_on(self, other_body: int) -> np.ndarray:
@@ -524,6 +258,7 @@ class Avatar:
             # contact normal points from the second body (other) toward the first (the avatar)
             total -= np.asarray(c[7]) * c[9] + np.asarray(c[11]) * c[10] + np.asarray(c[13]) * c[12]
         return total
+
 
 def _rotation_between_z_and(direction: np.ndarray, max_angle: float) -> np.ndarray:
     """Quaternion of the smallest rotation taking +z onto ``direction`` (angle capped)."""
