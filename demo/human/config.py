@@ -1,0 +1,27 @@
+"""How the scripted person moves: :class:`HumanConfig`, shared by its body, hand and gaze drivers."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from demo.human.hand_force import GraspSpringConfig
+
+
+@dataclass(frozen=True)
+class HumanConfig:
+    """How the scripted person moves (SI units)."""
+
+    control_period_s: float = 0.02       # targets and IK at 50 Hz; forces every physics step
+    head_speed_rad_s: float = 3.0        # head turns (a glance of ~1 rad takes ~0.35 s)
+    turn_speed_rad_s: float = 1.5        # body yaw while walking
+    walk_accel_m_s2: float = 1.0         # walking starts and stops this briskly
+    step_length_m: float = 0.35          # leg swing phase advances pi per step
+    gait_amplitude_rad: float = 0.35
+    bump_speed_m_s: float = 0.3          # body speed moving in for a bump, far from the robot
+    bump_contact_speed_m_s: float = 0.05 # ... and as it meets the robot (speed = gap x slowdown)
+    bump_slowdown_per_s: float = 3.0
+    grasp_reach_warn_m: float = 0.08     # a grasp farther than this from the palm is suspicious
+    palm_gap_m: float = 0.0              # palm surface this far above a pad's face (its range: 5 mm)
+    # look_away directions: (name, neck yaw, neck pitch) in rad, relative to the body
+    look_away_angles: tuple[tuple[str, float, float], ...] = (
+        ("left", 1.3, 0.1), ("right", -1.3, 0.1), ("up", 0.0, -0.6), ("down", 0.0, 0.95), ("back", 1.4, -0.2))
+    grasp: GraspSpringConfig = GraspSpringConfig()
