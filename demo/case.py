@@ -68,10 +68,10 @@ class CaseResult:
 
 
 def case_seeds(seed: int) -> dict[str, int]:
-    """Independent, reproducible streams for the script, the perception noise and the faults."""
+    """Independent, reproducible streams: the script, each sensor's noise (pose, gaze), the faults."""
     children = np.random.SeedSequence(seed).spawn(4)
     return {name: int(s.generate_state(1)[0])
-            for name, s in zip(("script", "perception", "world", "faults"), children)}
+            for name, s in zip(("script", "perception", "gaze", "faults"), children)}
 
 
 def build_record(t: float, estimate, raw_full: float, intentional_full, compliant: bool, case: Case, *,

@@ -84,7 +84,8 @@ class CellEnv:
         self.sensors = sensors
         self.perception = Perception(self.world, self.human.avatar,
                                      PerceptionConfig(camera_max_age_s=2 * cfg.pipeline_period_s),
-                                     rng=np.random.default_rng(seeds["perception"]), sensors=sensors)
+                                     rng=np.random.default_rng(seeds["perception"]), sensors=sensors,
+                                     gaze_rng=np.random.default_rng(seeds["gaze"]))
         self.recognizer = (IntentionRecognizer.from_model(self.model, compute_full=self.full is not None)
                            if self.model is not None else IntentionRecognizer(_NeverIntentional(), "all", None))
         self.full_smoother = MovingWindowSmoother(self.full.smoothing) if self.full is not None else None

@@ -63,18 +63,21 @@ class Perception:
     ``perceive()`` captures the camera (or takes a frame already rendered) and returns a
     :class:`PerceptionFrame`; ``observe()`` adds the pads and returns the pipeline's
     :class:`Observation` next to it. ``sensors``: the sensor layer's chains (faults), none by
-    default.
+    default. The pose and the gaze estimators draw their noise from generators of their own
+    (``rng`` and ``gaze_rng``), so a change in how often one draws leaves the other's noise alone.
     """
 
     def __init__(self, world, avatar, config: PerceptionConfig | None = None,
-                 rng: np.random.Generator | None = None, sensors: SensorSuite | None = None):
+                 rng: np.random.Generator | None = None, sensors: SensorSuite | None = None,
+                 gaze_rng: np.random.Generator | None = None):
         self.world, self.avatar = world, avatar
         self.config = config or PerceptionConfig()
         self.rng = rng if rng is not None else np.random.default_rng(0)
+        self.gaze_rng = gaze_rng if gaze_rng is not None else np.random.default_rng(1)
         self.sensors = sensors if sensors is not None else SensorSuite.build()
         camera = world.camera
         self.pose = SimulatedPoseEstimator(camera, avatar.body_id, self.config.pose, self.rng)
-        self.gaze = SimulatedGazeEstimator(camera, self.config.gaze, self.rng)
+        self.gaze = SimulatedGazeEstimator(camera, self.config.gaze, self.gaze_rng)
         self._camera_seq = 0
         self._last_used_seq = 0
         self._pad_seq = 0
