@@ -11,7 +11,11 @@ To add one, copy ``body_collision.py``, change the script, and run
 from __future__ import annotations
 
 import importlib
+import importlib.util
+import os
 import pkgutil
+import sys
+from pathlib import Path
 from dataclasses import dataclass
 from typing import Any, Callable
 
@@ -39,12 +43,56 @@ def available() -> list[str]:
     return sorted(m.name for m in pkgutil.iter_modules(__path__) if not m.name.startswith("_"))
 
 
+def is_path(name: str) -> bool:
+    """A scenario given as a file (``~/my_scenarios/x.py``) rather than a module name here."""
+    return str(name).endswith(".py") or "/" in str(name) or os.sep in str(name)
+
+
 def load(name: str) -> Scenario:
-    """The ``SCENARIO`` of module ``demo.scenarios.<name>``; a clear error for unknown names."""
+    """The ``SCENARIO`` of module ``demo.scenarios.<name>``, or of the Python file ``name``;
+    checked before any simulation (see :func:`check`), with one clear error."""
+    if is_path(name):
+        return check(_load_file(Path(name).expanduser()), Path(name).stem, str(name))
     if name not in available():
-        raise InputError(f"unknown scenario {name!r}; available: {', '.join(available())}")
+        raise InputError(f"unknown scenario {name!r}; available: {', '.join(available())} "
+                         "(or give the path of a scenario file, e.g. ~/my_scenarios/x.py)")
     module = importlib.import_module(f"{__name__}.{name}")
-    scenario = getattr(module, "SCENARIO", None)
+    return check(getattr(module, "SCENARIO", None), name, f"demo/scenarios/{name}.py")
+
+
+def _load_file(path: Path):
+    if not path.is_file():
+        raise InputError(f"scenario file not found: {path}")
+    # a module name of its own, so two files called x.py in different folders do not collide
+    module_name = f"phri_scenario_{abs(hash(str(path.resolve())))}"
+    spec = importlib.util.spec_from_file_location(module_name, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[module_name] = module  # dataclasses and pickling look the module up here
+    try:
+        spec.loader.exec_module(module)
+    except Exception as exc:  # noqa: BLE001 -- a user's file: say where it broke, in one line
+        del sys.modules[module_name]
+        raise InputError(f"{path}: cannot load the scenario: {type(exc).__name__}: {exc}") from None
+    return getattr(module, "SCENARIO", None)
+
+
+def check(scenario, stem: str, where: str) -> Scenario:
+    """A scenario that will run to the end: defined, named as its file, its script builds, and
+    its script has the marks its metrics need."""
     if not isinstance(scenario, Scenario):
-        raise InputError(f"demo/scenarios/{name}.py defines no SCENARIO = Scenario(...)")
+        raise InputError(f"{where} defines no SCENARIO = Scenario(...)")
+    if scenario.name != stem:
+        raise InputError(f"{where}: SCENARIO is named {scenario.name!r} but the file is {stem!r}; "
+                         f"the output folder and the summary take the name, so they must match")
+    try:
+        script = scenario.script(0)
+    except Exception as exc:  # noqa: BLE001 -- the user's script, before any simulation
+        raise InputError(f"{where}: script(seed) fails: {type(exc).__name__}: {exc}") from None
+    if not isinstance(script, Script):
+        raise InputError(f"{where}: script(seed) must return a demo.script.Script, got {type(script).__name__}")
+    marks = {label for _, label in script.events()}
+    missing = [m for m in getattr(scenario.metrics, "marks", ()) if m not in marks]
+    if missing:
+        raise InputError(f"{where}: its metrics {getattr(scenario.metrics, 'name', '')!r} need the marks "
+                         f"{list(scenario.metrics.marks)} in the script, missing {missing}")
     return scenario
