@@ -1,9 +1,9 @@
 """`phri-demo gui`: the interactive demo in PyBullet's window (needs a display).
 
-    phri-demo gui [--safety on|off] [--seed N] [--train-data CSV] [--pipeline-hz HZ]
+    phri-demo gui [--safety on|off] [--seed N] [--train-data CSV] [--pipeline-hz HZ] [--no-real-time]
 
 Keys t (safety stop), h (look away / look back), b (bump), q (quit); see
-:mod:`demo.gui.interactive`. Without a display it says why on stderr and exits with status 2.
+:mod:`demo.gui.controls`. Without a display it says why on stderr and exits with status 2.
 """
 from __future__ import annotations
 
@@ -23,7 +23,7 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
-    from demo.gui.interactive import GuiConfig, GuiUnavailable, check_display, run_gui
+    from demo.gui import GuiConfig, GuiUnavailable, check_display, run_gui
 
     if not args.pipeline_hz > 0:
         raise ValueError(f"--pipeline-hz must be > 0, got {args.pipeline_hz}")

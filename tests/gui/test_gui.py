@@ -1,4 +1,5 @@
-"""`phri-demo gui` on a headless machine, the key handling, and the live script behind the GUI."""
+"""`phri-demo gui` on a headless machine, the key handling, the window's view and texts, the live script
+behind the GUI, and the real window under Xvfb."""
 from __future__ import annotations
 
 import os
@@ -12,9 +13,13 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from demo.gui.interactive import (KEY_BINDINGS, Command, GuiUnavailable, InteractiveSession, LiveGuidance,
-                              ViewConfig, check_display, commands_for_buttons, commands_for_keys,
-                              gui_case_config, GuiConfig, intention_label)
+from demo.gui.controls import (KEY_BINDINGS, KEY_HELP, KEY_WAS_TRIGGERED, Command, commands_for_buttons,
+                               commands_for_keys)
+from demo.gui.display import GuiUnavailable, check_display
+from demo.gui.live import LiveGuidance
+from demo.gui.session import GuiConfig, InteractiveSession, gui_case_config
+from demo.gui.window import TEXT_ANCHORS, ViewConfig, intention_label
+from demo.recording.case_video import VideoConfig
 
 REPO = Path(__file__).resolve().parents[2]
 linux_only = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the display check is Linux's")
@@ -75,8 +80,6 @@ def test_a_key_press_fires_its_command_once():
 
 
 def test_key_flag_matches_pybullets():
-    from demo.gui.interactive import KEY_WAS_TRIGGERED
-
     assert KEY_WAS_TRIGGERED == p.KEY_WAS_TRIGGERED
 
 
@@ -105,6 +108,50 @@ def test_view_yaw_pitch_puts_pybullets_camera_at_the_eye():
     V = np.array(p.computeViewMatrixFromYawPitchRoll(list(view.target_m), distance, yaw, pitch, 0, 2)).reshape(4, 4).T
     eye = -np.linalg.inv(V[:3, :3]) @ V[:3, 3]
     np.testing.assert_allclose(eye, view.eye_m, atol=1e-4)
+
+
+def test_view_opens_on_the_videos_camera():
+    view, video = ViewConfig(), VideoConfig()
+    assert (view.eye_m, view.target_m, view.fov_y_deg) == (video.eye_m, video.target_m, video.fov_y_deg)
+    assert view.aspect == video.width_px / video.height_px
+
+
+def _text_points(view: ViewConfig) -> np.ndarray:
+    return np.array([view.screen_point(*anchor) for anchor in TEXT_ANCHORS.values()])
+
+
+def test_texts_sit_where_the_videos_camera_sees_them():
+    """Each text's point projects, in the video's own camera, to its (right, up) of the frame."""
+    from demo.cell.camera import CameraConfig, OverheadCamera
+
+    view, video = ViewConfig(), VideoConfig()
+    client = p.connect(p.DIRECT)
+    try:
+        camera = OverheadCamera(client, CameraConfig(width_px=video.width_px, height_px=video.height_px,
+                                                     fov_y_deg=video.fov_y_deg, position_m=video.eye_m,
+                                                     target_m=video.target_m))
+    finally:
+        p.disconnect(client)
+    uv, depth = camera.project(_text_points(view))
+    anchors = np.array(list(TEXT_ANCHORS.values()))
+    expected = np.column_stack([(1 + anchors[:, 0]) * video.width_px / 2, (1 - anchors[:, 1]) * video.height_px / 2])
+    np.testing.assert_allclose(uv, expected, atol=1.5)  # the principal point sits up to a pixel off centre
+    np.testing.assert_allclose(depth, view.text_depth_m)
+    assert np.all((uv > 0) & (uv < [video.width_px, video.height_px]))
+
+
+def test_texts_are_inside_pybullets_window_on_its_initial_view():
+    """PyBullet's window projects 90 degrees vertically at its aspect (1024 x 768 unless resized;
+    getDebugVisualizerCamera says so under Xvfb), from the camera resetDebugVisualizerCamera makes
+    of the view's yaw, pitch and distance."""
+    view = ViewConfig()
+    yaw, pitch, distance = view.yaw_pitch_distance()
+    V = np.array(p.computeViewMatrixFromYawPitchRoll(list(view.target_m), distance, yaw, pitch, 0, 2)).reshape(4, 4).T
+    P = np.array(p.computeProjectionMatrixFOV(90.0, 1024 / 768, 0.01, 1000.0)).reshape(4, 4).T
+    clip = P @ V @ np.column_stack([_text_points(view), np.ones(len(TEXT_ANCHORS))]).T
+    ndc = clip[:2] / clip[3]
+    assert np.all(clip[3] > 0)
+    assert np.all(np.abs(ndc) < 0.5)  # between the window's side panels (a quarter of its width each)
 
 
 # ----------------------------------------------------------------------------------- live script
@@ -149,16 +196,9 @@ def test_live_script_refuses_time_going_back():
         live.apply(Command.TOGGLE_ATTENTION, 4.0)
 
 
-def test_gui_case_config_asks_for_a_gui_world_or_says_what_is_missing():
-    from dataclasses import fields
-    from demo.case import CaseConfig
-
-    if "connection_mode" in {f.name for f in fields(CaseConfig)}:
-        config = gui_case_config(GuiConfig(safety=False, seed=3))
-        assert config.connection_mode == "gui" and config.video is None and not config.case.safety_stop
-    else:
-        with pytest.raises(GuiUnavailable, match="connection_mode"):
-            gui_case_config(GuiConfig())
+def test_gui_case_config_asks_for_a_gui_world_without_video():
+    config = gui_case_config(GuiConfig(safety=False, seed=3))
+    assert config.connection_mode == "gui" and config.video is None and not config.case.safety_stop
 
 
 # ----------------------------------------------------------------------------------- headless session
@@ -170,15 +210,19 @@ def test_session_applies_commands_to_the_running_case():
     live = LiveGuidance()
     env = CellEnv(live.scenario(), CaseConfig(video=None, progress=False))
     plan = {3.5: Command.TOGGLE_SAFETY, 5.0: Command.TOGGLE_ATTENTION, 6.3: Command.QUIT}
-    shown, heads, polled = [], [], [0.0]
+    shown, heads, polled, hidden = [], [], [0.0], []
+    view = ViewConfig()
+    texts = [list(point) for point in _text_points(view)]
 
     def poll(t):
         polled[0] = t
         return [c for at, c in plan.items() if abs(at - t) < 0.05]
 
-    def show(intentional, status):  # after the frame polled at polled[0]
+    def show(intentional, status, note):  # after the frame polled at polled[0]
         shown.append((polled[0], intentional, status, env.world.controller.mode))
         heads.append(env.human.avatar.head_angles()[0])
+        rays = p.rayTestBatch([list(view.eye_m)] * len(texts), texts, physicsClientId=env.world.client)
+        hidden.extend(hit[0] for hit in rays if hit[0] >= 0)
 
     try:
         live.attach(env.world)
@@ -195,9 +239,32 @@ def test_session_applies_commands_to_the_running_case():
     assert "safety stop off" in shown[-1][2] and "safety stop on" in shown[0][2]
     heads = np.array(heads)
     assert abs(heads[t > 6.0].mean() - heads[(t > 4.0) & (t < 5.0)].mean()) > 0.8  # the head turned away
+    assert hidden == []  # no body (the person's included) between the window's eye and its texts
 
 
 # ------------------------------------------------------------------- the real window, under Xvfb
+def _ended_before_its_window(returncode: int, log: str) -> None:
+    """The GUI ended before its window showed. Skip only where PyBullet itself gave up (no OpenGL
+    under Xvfb ends the process from inside PyBullet, without a message of ours); a traceback,
+    the project's own refusal (``phri-demo gui: ...``, e.g. a display check that cannot open
+    the Xvfb display it was given) or a clean exit is a failure."""
+    assert "Traceback" not in log, log[-3000:]
+    assert "phri-demo gui:" not in log, f"the GUI refused a running Xvfb display: {log[-1000:]}"
+    assert returncode != 0, f"the GUI ended with status 0 before its window showed: {log[-1000:]}"
+    pytest.skip(f"PyBullet's GUI cannot start under Xvfb here (no OpenGL?): {log[-500:]}")
+
+
+@pytest.mark.parametrize("returncode, log, outcome", [
+    (2, "phri-demo gui: cannot open the X display DISPLAY=':93'; run `phri-demo gui` on a desktop\n", AssertionError),
+    (1, "Traceback (most recent call last):\n  File ...\nAttributeError: ...\n", AssertionError),
+    (0, "pybullet build time: ...\n", AssertionError),
+    (1, "pybullet build time: ...\n(PyBullet's own lines on a missing OpenGL)\n", pytest.skip.Exception),
+])
+def test_an_early_end_under_xvfb_skips_only_when_pybullet_gave_up(returncode, log, outcome):
+    with pytest.raises(outcome):
+        _ended_before_its_window(returncode, log)
+
+
 def _wait_for(predicate, timeout_s: float, what: str):
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
@@ -227,16 +294,14 @@ def test_keys_reach_the_gui_window_under_xvfb(tmp_path):
                                    env=env, stdout=out, stderr=subprocess.STDOUT)
 
         def window():
-            if gui.poll() is not None:  # ended before its window showed
-                text = log.read_text()
-                assert "Traceback" not in text, text[-3000:]  # our code failed: a real failure
-                pytest.skip(f"PyBullet's GUI cannot start under Xvfb here (no OpenGL?): {text[-500:]}")
+            if gui.poll() is not None:
+                _ended_before_its_window(gui.returncode, log.read_text())
             found = subprocess.run(["xdotool", "search", "--name", "Bullet Physics"], env=env,
                                    capture_output=True, text=True)
             return found.stdout.split()[0] if found.stdout.split() else None
 
         window_id = _wait_for(window, 90, "PyBullet's window")
-        _wait_for(lambda: "keys: t safety stop" in log.read_text(), 90, "the session to start")
+        _wait_for(lambda: KEY_HELP in log.read_text(), 90, "the session to start")
 
         def press(key: str) -> None:
             # No window manager gives focus under Xvfb: take it, and hold the key long enough
