@@ -65,6 +65,7 @@ class CaseResult:
     sim_s: float
     errors: int = 0  # exceptions caught in the per-frame path (each made its frame stiff)
     watchdog_trips: int = 0
+    reach_misses: list = field(default_factory=list)  # reaches that ended off their pad
 
 
 def case_seeds(seed: int) -> dict[str, int]:
@@ -117,7 +118,8 @@ def run_case(scenario, config: CaseConfig, model, full_classifier=None, recorder
             progress.close()
         wall = time.perf_counter() - start
         return CaseResult(scenario.name, config.case.file_stem, records, dict(env.events),
-                          list(env.world.tool_contacts), wall, env.world.t, len(env.errors), env.watchdog_trips)
+                          list(env.world.tool_contacts), wall, env.world.t, len(env.errors), env.watchdog_trips,
+                          list(getattr(env.human, "reach_misses", [])))
     finally:
         env.close()
 

@@ -10,6 +10,7 @@ import argparse
 import importlib
 import sys
 
+from demo.runs.pool import Interrupted
 from pipeline.errors import USER_ERRORS
 
 SUBCOMMANDS = {
@@ -41,7 +42,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if not argv:
-        argv = ["compare", "--out", "recordings/"]
+        argv = ["compare", "--out", "recordings/", "--overwrite"]  # the README's first command, again and again
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.command is None:
@@ -53,6 +54,9 @@ def main(argv: list[str] | None = None) -> int:
     except USER_ERRORS as exc:  # the user's mistakes: one clear line; anything else is a bug and keeps its traceback
         print(f"phri-demo {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except Interrupted as stop:
+        print(f"phri-demo {args.command}: stopped by {stop.signal_name}; what finished is written", file=sys.stderr)
+        return stop.exit_code
 
 
 if __name__ == "__main__":

@@ -1,37 +1,44 @@
 """`phri-demo run SCENARIO --safety on|off --out DIR`: one case of one scenario.
 
-Writes DIR/<scenario>/caseN.mp4, caseN_frames.csv, caseN_summary.json and timeline.png.
+SCENARIO is a module in demo/scenarios or the path of a scenario file. Writes
+DIR/<scenario>/caseN.mp4, caseN_frames.csv, caseN_summary.json, frames.csv, timeline.png and
+summary.json, and at the top of DIR summary.json (as `compare` does) and run.json.
 """
 from __future__ import annotations
 
-from pathlib import Path
-
-from demo.commands.compare import add_fault_argument, parse_faults
+from demo.commands._case_options import add_case_options, check_case_options, run_json_fields
 from demo.safety import SAFETY_SWITCHES, Case
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument("scenario", help="scenario module in demo/scenarios (e.g. distracted_guidance)")
+    parser.add_argument("scenario", help="scenario module in demo/scenarios (e.g. distracted_guidance) "
+                        "or the path of a scenario file")
     parser.add_argument("--safety", choices=SAFETY_SWITCHES, required=True,
                         help="on = Case 1 (intention recognition gates compliance), off = Case 2")
-    parser.add_argument("--out", type=Path, required=True, help="output folder")
-    parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--train-data", default=None, metavar="CSV",
-                        help="train the robot's kNN-11 on this CSV instead of the committed synthetic data")
-    parser.add_argument("--no-video", action="store_true", help="frames, plot and summary only")
-    add_fault_argument(parser)
+    add_case_options(parser, default_out=None)
 
 
 def run(args) -> int:
     import json
 
     from demo import scenarios
-    from demo.demonstration import CaseJob, run_one_case, write_comparison
+    from demo.recording.metrics import write_summary
+    from demo.runs.cases import CaseJob, run_one_case
+    from demo.runs.comparison import write_comparison
+    from demo.runs.outputs import write_run_json
+    from demo.runs.pool import interruptible
 
-    scenarios.load(args.scenario)
-    faults = parse_faults(args.fault)
-    name, case, summary, events = run_one_case(CaseJob(args.scenario, Case.from_switch(args.safety), args.out, args.seed,
-                                                       args.train_data, video=not args.no_video, faults=faults))
-    write_comparison(args.out, name, events)
-    print(json.dumps({name: {case: summary}}, indent=2, default=str))
+    scenario = scenarios.load(args.scenario)
+    options = check_case_options(args)
+    case = Case.from_switch(args.safety)
+    write_run_json(options.out, scenarios=[scenario.name], cases=[case.file_stem], **run_json_fields(options))
+    with interruptible():
+        name, stem, summary, events = run_one_case(CaseJob(
+            args.scenario, case, options.out, options.seed, options.train_data, video=options.video,
+            faults=options.faults, model_file=options.model_file))
+    write_comparison(options.out, args.scenario, events)
+    both = {name: {stem: summary}}
+    write_summary(options.out / name / "summary.json", both)
+    write_summary(options.out / "summary.json", both)
+    print(json.dumps(both, indent=2, default=str))
     return 0

@@ -37,8 +37,24 @@ def _body_collision(result) -> dict:
 
 
 def _generic(result) -> dict:
-    return {"frame_accuracy": m.frame_accuracy(result.records), "n_frames": len(result.records),
-            "wall_s": result.wall_s, "sim_s": result.sim_s}
+    """Any scenario: frame accuracy overall and per marked phase (from one mark to the next),
+    and whether the tool hit the workpiece."""
+    contacts = [float(c.t if hasattr(c, "t") else c[0]) for c in result.tool_contacts]
+    return {"tool_workpiece_contact": bool(contacts), "first_contact_s": min(contacts) if contacts else None,
+            "frame_accuracy": m.frame_accuracy(result.records),
+            "phase_accuracy": phase_accuracy(result.records, result.events),
+            "n_frames": len(result.records), "wall_s": result.wall_s, "sim_s": result.sim_s}
+
+
+def phase_accuracy(records, events: dict) -> dict:
+    """Frame accuracy of the smoothed decision within each marked phase: ``{"A": 0.9, ...}``
+    (a phase runs from its mark to the next; None when it holds no frame)."""
+    marks = sorted((t, label) for label, t in events.items())
+    out = {}
+    for i, (start, label) in enumerate(marks):
+        end = marks[i + 1][0] if i + 1 < len(marks) else float("inf")
+        out[label] = m.frame_accuracy([r for r in records if start <= r.t < end])
+    return out
 
 
 DISTRACTED_GUIDANCE = ScenarioMetrics("distracted_guidance", _distracted_guidance, marks=("D", "E"))

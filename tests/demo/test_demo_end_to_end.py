@@ -14,7 +14,8 @@ import imageio.v3 as iio
 import pytest
 
 from demo import cli
-from demo.demonstration import CaseJob, compare, run_one_case
+from demo.runs.cases import CaseJob, run_one_case
+from demo.runs.comparison import compare
 from demo.safety import CASES, Case
 from demo.recording.records import read_frames_csv
 
@@ -85,12 +86,15 @@ def test_compare_writes_videos_plots_frames_and_summary(tmp_path):
     assert {r.safety for r in records} == {"on", "off"}
 
 
-def test_no_arguments_means_compare_into_recordings(monkeypatch):
+def test_no_arguments_means_compare_into_recordings(monkeypatch, tmp_path):
+    monkeypatch.chdir(tmp_path)  # it writes run.json into ./recordings before compare
     calls = []
-    monkeypatch.setattr("demo.demonstration.compare", lambda *a, **k: calls.append((a, k)) or {})
+    monkeypatch.setattr("demo.runs.comparison.compare", lambda *a, **k: calls.append((a, k)) or {})
     assert cli.main([]) == 0
     (args, kwargs), = calls
     assert str(args[0]).rstrip("/") == "recordings" and args[1] == ("distracted_guidance", "body_collision")
+    assert (tmp_path / "recordings" / "run.json").is_file()
+    assert cli.main([]) == 0  # again: the default run overwrites its own outputs
 
 
 def test_unknown_scenario_is_a_clear_error(capsys, tmp_path):

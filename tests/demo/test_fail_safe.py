@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from demo.case import CaseConfig
-from demo.demonstration import CaseJob, run_one_case
+from demo.runs.cases import CaseJob, run_one_case
 from demo.env import CellEnv
 from demo.recording.records import read_frames_csv
 from demo.safety import Case

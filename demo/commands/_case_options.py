@@ -1,0 +1,83 @@
+"""The options `run` and `compare` share, and their checks before any simulation."""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from pipeline.errors import InputError
+
+
+def add_case_options(parser, default_out: Path | None) -> None:
+    parser.add_argument("--out", type=Path, default=default_out, required=default_out is None,
+                        help="output folder" + (f" (default: {default_out}/)" if default_out else ""))
+    parser.add_argument("--seed", type=int, default=0, help="seed of the scripts, sensor noise and faults (default 0)")
+    model = parser.add_mutually_exclusive_group()
+    model.add_argument("--train-data", default=None, metavar="CSV",
+                       help="train the robot's kNN-11 on this CSV instead of the committed synthetic data")
+    model.add_argument("--model", default=None, metavar="FILE",
+                       help="the robot's classifier from a model file written by `phri-demo train`")
+    parser.add_argument("--no-video", action="store_true", help="frames, plots and summary only")
+    parser.add_argument("--overwrite", action="store_true",
+                        help="clear another run's outputs in --out first (without it such a folder is refused)")
+    parser.add_argument("--fault", action="append", default=[], metavar="NAME[:PARAMS][@T0-T1]",
+                        help="a sensor fault in every case (repeatable; no window: the whole run), "
+                        "e.g. camera_freeze@11-15.5; the list is in the README and demo/sensors/faults.py")
+
+
+@dataclass(frozen=True)
+class CaseOptions:
+    out: Path
+    seed: int
+    train_data: str | None
+    model_file: str | None
+    faults: tuple[str, ...]
+    video: bool
+
+
+def check_case_options(args) -> CaseOptions:
+    """Every option checked (files there and of the right kind, faults parsed, the output folder
+    free or cleared), so a mistake costs no simulation."""
+    from demo.commands._checks import dataset_file, input_file, non_negative_int
+    from demo.runs.outputs import prepare_output_folder
+
+    non_negative_int(args.seed, "--seed")
+    train_data = dataset_file(args.train_data, "--train-data")
+    if train_data is not None:
+        from pipeline.datasets import read_dataset
+
+        read_dataset(train_data, sidecar=False)  # a malformed file: its line and column now
+    model_file = None
+    if args.model is not None:
+        from pipeline.model_io import load_model
+
+        model_file = input_file(args.model, "--model")
+        load_model(model_file)
+    faults = parse_faults(args.fault)
+    out = prepare_output_folder(args.out, args.overwrite)
+    return CaseOptions(out, args.seed, None if train_data is None else str(train_data),
+                       None if model_file is None else str(model_file), faults, not args.no_video)
+
+
+def parse_faults(specs) -> tuple[str, ...]:
+    """The --fault options, each checked now, pads named by the robot's URDF."""
+    from demo.cell.robot import DEFAULT_URDF
+    from demo.sensors.faults import check_targets, parse_fault
+
+    faults = [parse_fault(spec) for spec in specs]
+    if faults:
+        check_targets(faults, re.findall(r'<link name="(\w+_sensor)"', DEFAULT_URDF.read_text()))
+    return tuple(s.strip() for s in specs)
+
+
+def run_json_fields(options: CaseOptions) -> dict:
+    from demo.runs.outputs import model_source
+
+    return {"seed": options.seed, "model": model_source(options.train_data, options.model_file),
+            "faults": list(options.faults), "video": options.video}
+
+
+def no_empty(names, option: str):
+    if not names:
+        raise InputError(f"{option}: no scenario given")
+    return names

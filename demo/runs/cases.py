@@ -1,0 +1,78 @@
+"""One case of a scenario into ``OUT/<scenario>/``: frames, video, the case's summary."""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+from demo.case import CaseConfig, CaseResult, run_case
+from demo.recording.case_video import VideoConfig
+from demo.safety import Case
+from demo.sensors.faults import parse_fault
+from pipeline.errors import USER_ERRORS, InputError
+
+
+@dataclass(frozen=True)
+class CaseJob:
+    scenario: str  # a module name in demo/scenarios, or the path of a scenario file
+    case: Case
+    out_dir: Path
+    seed: int = 0
+    train_data: str | None = None  # train the robot's kNN-11 on this CSV (None: the committed data)
+    video: bool = True
+    progress_position: int = 0
+    faults: tuple[str, ...] = ()  # fault specs (demo.sensors.faults), the same for both cases
+    model_file: str | None = None  # a model file written by `phri-demo train` (instead of train_data)
+
+
+def robot_model(job: CaseJob):
+    """The robot's classifier and, with the default model, the full-feature one beside it."""
+    from demo.classifier import FullFeatureClassifier, train_robot_model
+    from pipeline.model_io import load_model
+
+    if job.model_file is not None:
+        return load_model(job.model_file), None
+    model = train_robot_model(job.train_data)
+    return model, (FullFeatureClassifier.load() if job.train_data is None else None)
+
+
+def run_one_case(job: CaseJob) -> tuple[str, str, dict, dict]:
+    """Run a case into ``out_dir/<scenario>/``; returns (scenario, case, summary, events)."""
+    from demo import scenarios
+    from demo.recording.metrics import write_summary
+    from demo.recording.recorder import CaseRecorder
+
+    scenario = scenarios.load(job.scenario)
+    model, full = robot_model(job)
+    config = CaseConfig(case=job.case, seed=job.seed, video=VideoConfig() if job.video else None,
+                        progress_position=job.progress_position, faults=tuple(parse_fault(f) for f in job.faults))
+    scenario_dir = Path(job.out_dir) / scenario.name
+    scenario_dir.mkdir(parents=True, exist_ok=True)
+    stem = job.case.file_stem
+    with CaseRecorder.for_case(scenario_dir, job.case, video=config.video) as rec:
+        result = run_case(scenario, config, model, full, recorder=rec)
+    summary = {**scenario.metrics(result), **fail_safe_counts(result, job.faults)}
+    write_summary(scenario_dir / f"{stem}_summary.json", {scenario.name: {stem: summary}})
+    (scenario_dir / f"{stem}_events.json").write_text(json.dumps(result.events, indent=2) + "\n")
+    return scenario.name, stem, summary, result.events
+
+
+def run_one_case_in_worker(job: CaseJob):
+    """:func:`run_one_case` for a worker process: a user error comes back as a plain
+    InputError with its message (some error types cannot be rebuilt in the parent)."""
+    try:
+        return run_one_case(job)
+    except USER_ERRORS as exc:
+        raise InputError(str(exc)) from None
+
+
+def fail_safe_counts(result: CaseResult, faults) -> dict:
+    """What went wrong in a case and how the fail-safe took it: the faults asked for, the frames
+    that could not be used, the exceptions caught, the watchdog's interventions, the reaches
+    that did not reach (then the scenario's numbers are not to be trusted)."""
+    invalid = sum(not r.valid for r in result.records)
+    misses = [m.to_dict() for m in getattr(result, "reach_misses", ())]
+    return {"faults": list(faults), "invalid_frames": invalid,
+            "invalid_fraction": invalid / len(result.records) if result.records else None,
+            "errors": result.errors, "watchdog_trips": result.watchdog_trips,
+            "reach_misses": misses, "numbers_valid": not misses}

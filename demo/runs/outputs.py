@@ -1,0 +1,79 @@
+"""The output folder of a run, and ``run.json``: what made what is in it.
+
+A folder that holds another run's outputs is refused, so new cases are never merged with stale
+ones; ``--overwrite`` clears those outputs first (only the files this project writes: a
+committed README or samples folder beside them stay).
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import sys
+import time
+from pathlib import Path
+
+from pipeline.errors import InputError
+
+TOP_FILES = ("summary.json", "run.json", "index.html")
+CASE_FILE_PATTERNS = ("case*_frames.csv", "case*_summary.json", "case*_events.json", "case*.mp4",
+                      "frames.csv", "summary.json", "timeline.png", "side_by_side.mp4", "side_by_side.gif",
+                      "index.html", "run.json")
+
+
+def previous_outputs(out_dir: Path) -> list[Path]:
+    """The files of an earlier run in ``out_dir``: its top-level files and scenario folders."""
+    out_dir = Path(out_dir)
+    if not out_dir.is_dir():
+        return []
+    found = [out_dir / name for name in TOP_FILES if (out_dir / name).is_file()]
+    for folder in sorted(p for p in out_dir.iterdir() if p.is_dir()):
+        if any(folder.glob("case*_frames.csv")) or (folder / "summary.json").is_file():
+            found.append(folder)
+    return found
+
+
+def prepare_output_folder(out_dir: Path, overwrite: bool) -> Path:
+    """Refuse a folder with another run's outputs, or (``overwrite``) clear them."""
+    from demo.commands._checks import output_dir
+
+    out_dir = Path(out_dir)
+    found = previous_outputs(out_dir)
+    if found and not overwrite:
+        names = ", ".join(p.name for p in found[:4]) + (" ..." if len(found) > 4 else "")
+        raise InputError(f"--out {out_dir}: holds another run's outputs ({names}); "
+                         "choose another folder or add --overwrite to clear them first")
+    for path in found:
+        if path.is_dir():
+            for pattern in CASE_FILE_PATTERNS:
+                for f in path.glob(pattern):
+                    f.unlink()
+            if not any(path.iterdir()):
+                path.rmdir()
+        else:
+            path.unlink()
+    return output_dir(out_dir, "--out")
+
+
+def model_source(train_data: str | None, model_file: str | None) -> dict:
+    """Which model the robot ran, and the sha256 of the file it came from."""
+    from demo.classifier import resolve_training_csv
+
+    if model_file is not None:
+        path, kind = Path(model_file), "model file"
+    else:
+        path, kind = resolve_training_csv(train_data), "trained on"
+    return {"kind": kind, "path": str(path), "sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
+
+
+def write_run_json(out_dir: Path, **fields) -> Path:
+    """``run.json``: the command line, the package versions and what the caller adds (scenario,
+    seed, cases, model, faults)."""
+    from demo.dataset.generation import software_versions
+
+    doc = {"command": " ".join(["phri-demo", *sys.argv[1:]]) if sys.argv else "phri-demo",
+           "written": time.strftime("%Y-%m-%dT%H:%M:%S%z"), **fields, "versions": software_versions()}
+    path = Path(out_dir) / "run.json"
+    path.write_text(json.dumps(doc, indent=2, default=str) + "\n")
+    return path
+
+

@@ -1,0 +1,69 @@
+"""Worker processes for the cases, and a clean stop.
+
+Fresh interpreters ("spawn": PyBullet and its renderers do not like being forked). On Ctrl-C or
+SIGTERM the parent stops its workers at once (they ignore SIGINT themselves, so a terminal's
+Ctrl-C does not print a traceback from each), keeps what finished and raises
+:class:`Interrupted`; a worker whose parent died (SIGKILL) ends itself within a second.
+"""
+from __future__ import annotations
+
+import multiprocessing
+import os
+import signal
+import threading
+import time
+from concurrent.futures import ProcessPoolExecutor
+from contextlib import contextmanager
+
+
+class Interrupted(Exception):
+    """The run was stopped by a signal; ``exit_code`` is 130 (SIGINT) or 143 (SIGTERM)."""
+
+    def __init__(self, signal_name: str, exit_code: int):
+        super().__init__(signal_name)
+        self.signal_name, self.exit_code = signal_name, exit_code
+
+
+def _worker_start(parent_pid: int) -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+    def watch_parent() -> None:
+        while True:
+            if os.getppid() != parent_pid:  # reparented: the parent is gone
+                os._exit(1)
+            time.sleep(0.5)
+
+    threading.Thread(target=watch_parent, daemon=True).start()
+
+
+def worker_pool(n: int) -> ProcessPoolExecutor:
+    return ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("spawn"),
+                               initializer=_worker_start, initargs=(os.getpid(),))
+
+
+def stop_now(pool: ProcessPoolExecutor) -> None:
+    """End the pool's workers without waiting for their tasks."""
+    processes = list(getattr(pool, "_processes", {}).values())  # no public handle on them
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        process.terminate()
+    deadline = time.monotonic() + 1.5
+    for process in processes:
+        process.join(max(0.0, deadline - time.monotonic()))
+        if process.is_alive():
+            process.kill()
+
+
+@contextmanager
+def interruptible():
+    """SIGINT and SIGTERM raise :class:`Interrupted` in the main thread while inside."""
+    def handler(signum, frame):
+        name = signal.Signals(signum).name
+        raise Interrupted(name, 128 + signum)
+
+    previous = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for s, h in previous.items():
+            signal.signal(s, h)

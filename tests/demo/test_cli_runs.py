@@ -1,0 +1,143 @@
+"""`run` and `compare` as a user drives them: scenario files from anywhere, outputs that say what
+made them, folders never mixed with another run's outputs, a clean stop on SIGINT / SIGTERM."""
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import pytest
+
+from demo import cli
+
+REPO = Path(__file__).resolve().parents[2]
+
+MY_SCENARIO = textwrap.dedent('''
+    import math
+    from demo.scenarios import Scenario
+    from demo.script import Script
+
+    def script(seed: int) -> Script:
+        return (Script(seed)
+                .at(0.0).stand_at((1.2, -0.3), yaw=math.radians(-171)).look_at("workpiece").mark("A")
+                .at(0.6).reach("right", "right_wrist", duration=1.2)
+                .at(2.0).grasp("right").mark("B")
+                .at(2.4).guide("right", velocity=(0.012, 0.0, 0.0), duration=1.5).mark("C")
+                .at(4.0).release("right")
+                .end_at(4.5))
+
+    SCENARIO = Scenario("{name}", "My scenario", script, build="female_p50")
+''')
+
+
+def scenario_file(folder: Path, name: str = "my_scenario", declared: str | None = None) -> Path:
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / f"{name}.py"
+    path.write_text(MY_SCENARIO.format(name=declared or name))
+    return path
+
+
+def test_a_scenario_file_outside_the_repository_runs_and_says_what_made_it(tmp_path):
+    path = scenario_file(tmp_path / "my_scenarios")
+    out = tmp_path / "out"
+    assert cli.main(["run", str(path), "--safety", "on", "--no-video", "--out", str(out), "--seed", "3"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    case = summary["my_scenario"]["case1"]
+    assert case["tool_workpiece_contact"] is False and set(case["phase_accuracy"]) == {"A", "B", "C"}
+    run = json.loads((out / "run.json").read_text())
+    assert run["scenarios"] == ["my_scenario"] and run["seed"] == 3 and run["cases"] == ["case1"]
+    assert run["model"]["path"].endswith("default_train.csv") and len(run["model"]["sha256"]) == 64
+    assert {"python", "pybullet", "numpy"} <= set(run["versions"]) and run["faults"] == []
+    assert (out / "my_scenario" / "timeline.png").is_file() and (out / "my_scenario" / "frames.csv").is_file()
+
+
+def test_a_folder_with_another_runs_outputs_is_refused_unless_overwrite(tmp_path, capsys):
+    path = scenario_file(tmp_path / "s")
+    out = tmp_path / "out"
+    args = ["run", str(path), "--safety", "off", "--no-video", "--out", str(out)]
+    assert cli.main(args) == 0
+    (out / "notes.txt").write_text("mine")
+    assert cli.main(args) == 2
+    assert "holds another run's outputs" in capsys.readouterr().err
+    assert cli.main(args[:1] + ["--safety", "on"] + args[1:2] + args[4:] + ["--overwrite"]) == 0
+    frames = (out / "my_scenario" / "frames.csv").read_text().splitlines()
+    assert all(",off," not in row for row in frames[1:])  # the old Case 2 is gone, not merged
+    assert not (out / "my_scenario" / "case2_frames.csv").exists() and (out / "notes.txt").is_file()
+
+
+def test_a_scenario_named_unlike_its_file_fails_before_any_simulation(tmp_path, capsys):
+    path = scenario_file(tmp_path, "wrong", declared="other")
+    start = time.perf_counter()
+    assert cli.main(["run", str(path), "--safety", "on", "--out", str(tmp_path / "o")]) == 2
+    assert "named 'other' but the file is 'wrong'" in capsys.readouterr().err
+    assert time.perf_counter() - start < 5.0 and not (tmp_path / "o").exists()
+
+
+def test_a_model_file_runs_the_robot_and_is_named_when_given_as_data(tmp_path, capsys):
+    model = tmp_path / "m.json"
+    assert cli.main(["train", "--data", "default", "--out", str(model)]) == 0
+    path = scenario_file(tmp_path / "s")
+    out = tmp_path / "out"
+    assert cli.main(["run", str(path), "--safety", "on", "--no-video", "--out", str(out), "--model", str(model)]) == 0
+    assert json.loads((out / "run.json").read_text())["model"]["kind"] == "model file"
+    capsys.readouterr()
+    assert cli.main(["run", str(path), "--safety", "on", "--out", str(tmp_path / "o2"), "--train-data", str(model)]) == 2
+    assert "is a model file" in capsys.readouterr().err
+
+
+def _children(pid: int) -> list[int]:
+    out = subprocess.run(["ps", "-o", "pid=", "--ppid", str(pid)], capture_output=True, text=True).stdout
+    return [int(p) for p in out.split()]
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    with open(f"/proc/{pid}/stat") as f:  # a zombie is gone for our purpose
+        return f.read().split()[2] != "Z"
+
+
+@pytest.mark.parametrize("sig, code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_compare_stops_its_workers_on_a_signal_and_exits_with_one_line(tmp_path, sig, code):
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "demo.cli", "compare", "--no-video", "--out", str(out),
+                             "--scenarios", "body_collision"], cwd=REPO, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    workers: list[int] = []
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not list(out.glob("*/case*_frames.csv")):
+        workers = _children(proc.pid) or workers
+        time.sleep(0.2)
+    time.sleep(1.0)
+    workers = _children(proc.pid) or workers
+    assert workers, "compare started no workers"
+    start = time.monotonic()
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=20)
+    assert proc.returncode == code
+    assert "Traceback" not in err and f"stopped by {signal.Signals(sig).name}" in err
+    time.sleep(max(0.0, 2.0 - (time.monotonic() - start)))
+    assert not [w for w in workers if _alive(w)]  # no orphan keeps writing into --out
+
+
+def test_workers_end_themselves_when_compare_is_killed(tmp_path):
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "demo.cli", "compare", "--no-video", "--out", str(out),
+                             "--scenarios", "body_collision"], cwd=REPO, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 60
+    workers: list[int] = []
+    while time.monotonic() < deadline and len(workers) < 2:
+        workers = _children(proc.pid)
+        time.sleep(0.2)
+    proc.kill()
+    proc.wait()
+    time.sleep(3.0)
+    assert workers and not [w for w in workers if _alive(w)]
