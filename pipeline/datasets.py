@@ -44,6 +44,16 @@ class DatasetError(InputError):
         super().__init__(f"{where}: {problem}")
         self.path, self.line, self.column = str(path), line, column
 
+    def __reduce__(self):  # rebuilt from its message in another process (a worker's error)
+        return (_rebuilt_dataset_error, (str(self), self.path, self.line, self.column))
+
+
+def _rebuilt_dataset_error(message: str, path: str, line, column) -> DatasetError:
+    error = DatasetError.__new__(DatasetError)
+    InputError.__init__(error, message)
+    error.path, error.line, error.column = path, line, column
+    return error
+
 
 @dataclass(frozen=True)
 class Sidecar:
@@ -114,13 +124,20 @@ def sha256_file(path: str | Path) -> str:
 def read_rows(path: str | Path) -> list[list[str]]:
     """The data lines of a paper-layout CSV, as text, in file order, each checked."""
     path = Path(path)
+    if path.is_dir():
+        raise InputError(f"{path}: is a folder, expected a dataset CSV file")
     if not path.is_file():
         raise MissingInputError(f"dataset file not found: {path}")
     rows = []
-    with path.open(newline="") as f:
-        for line_no, row in enumerate(csv.reader(f), start=1):
-            _check_row(path, line_no, row)
-            rows.append(row)
+    with path.open(newline="", encoding="utf-8") as f:
+        line_no = 0
+        try:
+            for line_no, row in enumerate(csv.reader(f), start=1):
+                _check_row(path, line_no, row)
+                rows.append(row)
+        except UnicodeDecodeError as exc:
+            raise DatasetError(path, f"not a text CSV file (undecodable byte 0x{exc.object[exc.start]:02x})",
+                               line_no + 1) from None
     if not rows:
         raise DatasetError(path, "empty file: expected one frame per line, "
                            f"{len(CSV_COLUMNS)} numbers: {', '.join(CSV_COLUMNS)}")

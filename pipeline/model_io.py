@@ -59,6 +59,18 @@ class TrainedModel:
         return self.classifier.predict(np.asarray(X_selected, dtype=float))
 
 
+def check_trainable(y, model: str, source: str) -> None:
+    """Training needs both labels, and a kNN needs at least k rows: say so, naming the data."""
+    from .models import KNN_NEIGHBORS
+
+    labels = np.unique(np.asarray(y).astype(int))
+    if labels.size < 2:
+        raise InputError(f"training data {source}: needs both labels (0 and 1), has only {labels.tolist()}")
+    k = KNN_NEIGHBORS.get(model)
+    if k is not None and len(y) < k:
+        raise InputError(f"training data {source}: {model} needs at least {k} rows, has {len(y)}")
+
+
 def train_model(
     dataset: Dataset,
     model: str = "knn11",
@@ -72,8 +84,7 @@ def train_model(
     fs = FeatureSet.parse(feature_set)
     X = fs.select(dataset.X)
     y = dataset.y.astype(int)
-    if len(np.unique(y)) < 2:
-        raise InputError(f"training data {data_name or dataset.source}: needs both labels, has only {np.unique(y)}")
+    check_trainable(y, model, str(data_name or dataset.source))
     classifier = make_runtime_classifier(model).fit(X, y)
     info = {"name": data_name or (Path(dataset.source).name if dataset.source else None),
             "sha256": data_sha256, "rows": int(y.size), "positives": int(y.sum())}

@@ -30,7 +30,16 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
+    from demo.commands._checks import non_negative_int, output_file, positive
     from demo.dataset.generation import GenerationConfig, generate_dataset
+
+    positive(args.episodes, "--episodes")
+    positive(args.seconds, "--seconds")
+    positive(args.jobs, "--jobs")
+    positive(args.physics_hz, "--physics-hz")
+    positive(args.pipeline_hz, "--pipeline-hz")
+    non_negative_int(args.seed, "--seed")
+    output_file(args.out, "--out")
 
     config = GenerationConfig(episodes=args.episodes, seconds=args.seconds, seed=args.seed,
                               physics_hz=args.physics_hz, pipeline_hz=args.pipeline_hz)

@@ -15,10 +15,13 @@ from pipeline.errors import InputError
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument("--train", required=True, help="training CSV in the paper's layout, or 'default'")
+    parser.add_argument("--train", default=None, help="training CSV in the paper's layout, or 'default' "
+                        "(not with a model file)")
     parser.add_argument("--test", type=Path, default=None,
                         help="test CSV (default: 5-fold cross-validation on the training data)")
-    parser.add_argument("--model", default="knn11", choices=("svm", "nn", "knn11", "knn51"))
+    parser.add_argument("--model", default="knn11", metavar="{svm,nn,knn11,knn51} or FILE",
+                        help="the classifier to train (default knn11), or a model file written by "
+                        "`phri-demo train` to evaluate on --test as it is")
     parser.add_argument("--features", default="all", help="feature set, e.g. TS+HP+GA+GS (default: all five)")
     parser.add_argument("--grouped", action="store_true",
                         help="cross-validation folds grouped by episode (from the training data's sidecar)")
@@ -30,15 +33,25 @@ def run(args) -> int:
     from pipeline.datasets import read_dataset
     from pipeline.evaluation import confusion, cross_validated_predictions, paper_shuffle_order
     from pipeline.feature_sets import FeatureSet
-    from pipeline.models import make_pipeline
+    from pipeline.models import MODEL_NAMES, make_pipeline
 
+    from demo.commands._checks import dataset_file, output_file
+    from pipeline.model_io import check_trainable
+
+    if args.json is not None:
+        output_file(args.json, "--json")
     features = FeatureSet.parse(args.features)
-    train_path = resolve_training_csv(args.train)
+    if args.model not in MODEL_NAMES:
+        return _eval_model_file(args)
+    if args.train is None:
+        raise InputError("--train is needed to train a classifier (or give --model FILE and --test)")
+    train_path = resolve_training_csv(dataset_file(args.train, "--train"))
     train = read_dataset(train_path, sidecar=None if args.grouped else False)  # episodes: grouped folds only
+    check_trainable(train.y, args.model, str(train_path))
     if args.test is not None:
         if args.grouped:
             raise InputError("--grouped applies to cross-validation; leave out --test to use it")
-        test = read_dataset(args.test, sidecar=False)
+        test = read_dataset(dataset_file(args.test, "--test"), sidecar=False)
         pred = make_pipeline(args.model, features).fit(train.X, train.y).predict(test.X)
         counts, y_true, protocol = confusion(test.y, pred), test.y, f"trained on {train_path.name}, tested on {args.test.name}"
     else:
@@ -54,12 +67,39 @@ def run(args) -> int:
               "test": args.test.name if args.test else None,
               "folds": None if args.test else ("grouped" if args.grouped else "shuffled"),
               "frames": int(len(y_true)), **counts.metrics()}
+    _report(args, result, counts, protocol, features.name)
+    return 0
+
+
+def _eval_model_file(args) -> int:
+    """A trained model file's classifier on --test, with the features it was trained on."""
+    from demo.commands._checks import dataset_file, input_file
+    from pipeline.datasets import read_dataset
+    from pipeline.evaluation import confusion
+    from pipeline.model_io import load_model
+
+    if args.train is not None or args.test is None or args.grouped:
+        raise InputError(f"--model {args.model}: a model file is already trained: give --test and no "
+                         "--train or --grouped (models: svm, nn, knn11, knn51)")
+    path = input_file(args.model, "--model")
+    model = load_model(path)
+    test = read_dataset(dataset_file(args.test, "--test"), sidecar=False)
+    pred = model.classifier.predict(model.feature_set.select(test.X))
+    counts = confusion(test.y, pred)
+    result = {"model": model.model, "features": model.feature_set.name, "train": model.training_data.get("name"),
+              "model_file": path.name, "test": args.test.name, "folds": None, "frames": int(len(test.y)),
+              **counts.metrics()}
+    _report(args, result, counts, f"model file {path.name}, tested on {args.test.name}",
+            model.feature_set.name)
+    return 0
+
+
+def _report(args, result: dict, counts, protocol: str, features_name: str) -> None:
     pct = lambda v: "--" if v is None else f"{100 * v:.2f}%"  # noqa: E731
-    print(f"{args.model}, features {features.name}: {protocol}")
+    print(f"{result['model']}, features {features_name}: {protocol}")
     print(f"TP {counts.tp}  TN {counts.tn}  FP {counts.fp}  FN {counts.fn}  (positive = intentional)")
     print(f"precision {pct(counts.precision)}  recall {pct(counts.recall)}  specificity {pct(counts.specificity)}")
     print(f"F1 {pct(counts.f1)}  F1 as the paper computes it (precision, specificity) {pct(counts.f1_paper)}")
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=2) + "\n")
         print(f"wrote {args.json}")
-    return 0

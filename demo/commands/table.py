@@ -86,7 +86,15 @@ def render(result, markdown: bool = False) -> str:
 
 
 def run(args) -> int:
+    from demo.commands._checks import output_file
+    from pipeline.errors import InputError
     from pipeline.reproduction import reproduce_tables
+
+    if args.data.is_file():
+        raise InputError(f"--data {args.data}: is a file; give the folder that holds the paper's seven CSVs")
+    for option, path in (("--json", args.json), ("--markdown", args.markdown)):
+        if path is not None:
+            output_file(path, option)
 
     def progress(message: str) -> None:
         print(f"  {message}", file=sys.stderr, flush=True)

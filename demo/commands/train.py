@@ -26,7 +26,12 @@ def run(args) -> int:
     from pipeline.datasets import read_dataset, scaling_path, sha256_file
     from pipeline.model_io import save_model, train_model
 
-    path = resolve_training_csv(args.data)
+    from demo.commands._checks import dataset_file, input_file, output_file
+
+    output_file(args.out, "--out")
+    if args.scaling is not None:
+        input_file(args.scaling, "--scaling")  # a typo must not silently store placeholder constants
+    path = resolve_training_csv(dataset_file(args.data, "--data"))
     dataset = read_dataset(path, sidecar=False)
     # --scaling, else the file beside the CSV (not the default data's: the model says what it used)
     scaling, scaling_source = find_scaling(args.scaling, scaling_path(path))

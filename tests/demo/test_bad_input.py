@@ -1,0 +1,96 @@
+"""No traceback for a user's mistake: every command answers bad input with exit code 2 and one
+line naming the file, line or option, before any work."""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from demo import cli
+
+
+@pytest.fixture
+def files(tmp_path):
+    f = {"dir": tmp_path, "out": tmp_path / "out"}
+    (tmp_path / "good.csv").write_text("".join(f"{i % 2},0.{i % 9 + 1},0,0.2,0,{i % 2}\n" for i in range(30)))
+    (tmp_path / "bad_label.csv").write_text("0,1,1,1,0,0\n0,1,1,1,0,5\n")
+    (tmp_path / "short_row.csv").write_text("0,1,1,1,0,0\n0,1,1\n")
+    (tmp_path / "nan.csv").write_text("0,1,1,1,0,0\n0,nan,1,1,0,0\n")
+    (tmp_path / "one_class.csv").write_text("".join("1,0.1,0,0.1,0,0\n" for _ in range(20)))
+    (tmp_path / "few.csv").write_text("1,0.1,0,0.1,0,1\n0,1,0,1,0,0\n1,0.2,0,0.1,0,1\n")
+    (tmp_path / "binary.csv").write_bytes(b"\x89PNG\r\n\x1a\n\xff\xfe\x00\x01")
+    (tmp_path / "empty.csv").write_text("")
+    (tmp_path / "model.json").write_text(json.dumps({"format": "nothing"}))
+    (tmp_path / "afile.txt").write_text("x")
+    (tmp_path / "broken_scenario.py").write_text("raise RuntimeError('oops')\n")
+    (tmp_path / "no_scenario.py").write_text("x = 1\n")
+    (tmp_path / "scen_dir").mkdir()
+    return f
+
+
+CASES = [
+    # (argv with {dir} placeholders, text the one-line error must contain)
+    (["run", "nope", "--safety", "on", "--out", "{dir}/o"], "unknown scenario 'nope'"),
+    (["run", "{dir}/missing.py", "--safety", "on", "--out", "{dir}/o"], "scenario file not found"),
+    (["run", "{dir}/broken_scenario.py", "--safety", "on", "--out", "{dir}/o"], "broken_scenario.py: cannot load"),
+    (["run", "{dir}/no_scenario.py", "--safety", "on", "--out", "{dir}/o"], "defines no SCENARIO"),
+    (["run", "body_collision", "--safety", "on", "--out", "{dir}/afile.txt"], "--out {dir}/afile.txt: is a file"),
+    (["run", "body_collision", "--safety", "on", "--out", "{dir}/afile.txt/sub"], "--out {dir}/afile.txt/sub"),
+    (["run", "body_collision", "--safety", "on", "--out", "{dir}/o", "--seed", "-1"], "--seed must be >= 0"),
+    (["run", "body_collision", "--safety", "on", "--out", "{dir}/o", "--train-data", "{dir}/bad_label.csv"],
+     "bad_label.csv, line 2, column 6 (label)"),
+    (["run", "body_collision", "--safety", "on", "--out", "{dir}/o", "--train-data", "{dir}/missing.csv"],
+     "--train-data {dir}/missing.csv: file not found"),
+    (["run", "body_collision", "--safety", "on", "--out", "{dir}/o", "--model", "{dir}/model.json"], "model.json"),
+    (["run", "body_collision", "--safety", "on", "--out", "{dir}/o", "--model", "{dir}/scen_dir"], "is a folder"),
+    (["run", "body_collision", "--safety", "on", "--out", "{dir}/o", "--fault", "camera_melt"], "unknown fault 'camera_melt'"),
+    (["run", "body_collision", "--safety", "on", "--out", "{dir}/o", "--fault", "camera_drop@9-3"], "0 <= T0 < T1"),
+    (["run", "body_collision", "--safety", "on", "--out", "{dir}/o", "--fault", "keypoint_jitter:x"], "'x' is not a number"),
+    (["run", "body_collision", "--safety", "on", "--out", "{dir}/o", "--fault", "pad_stuck_on:nose_3_sensor"],
+     "no pad named 'nose_3_sensor'"),
+    (["run", "body_collision", "--safety", "on", "--out", "{dir}/o", "--fault", "arm_bus_dead:up"], "left or right"),
+    (["compare", "--scenarios", ",", "--out", "{dir}/o"], "--scenarios: no scenario given"),
+    (["compare", "--scenarios", "body_collision,nope", "--out", "{dir}/o"], "unknown scenario 'nope'"),
+    (["compare", "--jobs", "0", "--out", "{dir}/o"], "--jobs must be > 0"),
+    (["compare", "--out", "{dir}/o", "--train-data", "{dir}/short_row.csv"], "short_row.csv, line 2"),
+    (["compare", "--out", "{dir}/o", "--train-data", "{dir}/model.json"], "is a model file"),
+    (["train", "--data", "{dir}/nan.csv", "--out", "{dir}/m.json"], "nan.csv, line 2"),
+    (["train", "--data", "{dir}/binary.csv", "--out", "{dir}/m.json"], "binary.csv, line 1: not a text CSV"),
+    (["train", "--data", "{dir}/empty.csv", "--out", "{dir}/m.json"], "empty.csv: empty file"),
+    (["train", "--data", "{dir}/scen_dir", "--out", "{dir}/m.json"], "--data {dir}/scen_dir: is a folder"),
+    (["train", "--data", "{dir}/one_class.csv", "--out", "{dir}/m.json"], "needs both labels"),
+    (["train", "--data", "{dir}/few.csv", "--out", "{dir}/m.json"], "needs at least 11 rows, has 3"),
+    (["train", "--data", "{dir}/good.csv", "--out", "{dir}/scen_dir"], "--out {dir}/scen_dir: is a folder"),
+    (["train", "--data", "{dir}/good.csv", "--out", "{dir}/nowhere/m.json"], "the folder {dir}/nowhere does not exist"),
+    (["train", "--data", "{dir}/good.csv", "--scaling", "{dir}/nonexistent.json", "--out", "{dir}/m.json"],
+     "--scaling {dir}/nonexistent.json: file not found"),
+    (["train", "--data", "{dir}/good.csv", "--features", "TS+XX", "--out", "{dir}/m.json"], "XX"),
+    (["eval", "--train", "{dir}/one_class.csv"], "one_class.csv: needs both labels"),
+    (["eval", "--train", "{dir}/good.csv", "--test", "{dir}/bad_label.csv"], "bad_label.csv, line 2"),
+    (["eval", "--train", "{dir}/good.csv", "--json", "{dir}/afile.txt/x.json"], "--json {dir}/afile.txt/x.json"),
+    (["eval", "--train", "{dir}/good.csv", "--grouped"], "--grouped needs episode ids"),
+    (["eval", "--model", "{dir}/model.json"], "a model file is already trained"),
+    (["eval", "--model", "{dir}/missing.json", "--test", "{dir}/good.csv"], "--model {dir}/missing.json: file not found"),
+    (["table", "--data", "{dir}/good.csv"], "--data {dir}/good.csv: is a file"),
+    (["table", "--data", "{dir}/scen_dir"], "expected the paper's file"),
+    (["dataset", "--episodes", "0", "--out", "{dir}/d.csv"], "--episodes must be > 0"),
+    (["dataset", "--episodes", "2", "--seconds", "-1", "--out", "{dir}/d.csv"], "--seconds must be > 0"),
+    (["dataset", "--episodes", "2", "--seed", "-4", "--out", "{dir}/d.csv"], "--seed must be >= 0"),
+    (["dataset", "--episodes", "2", "--out", "{dir}/nowhere/d.csv"], "the folder {dir}/nowhere does not exist"),
+    (["dataset", "--episodes", "2", "--out", "{dir}/scen_dir"], "--out {dir}/scen_dir: is a folder"),
+]
+
+
+@pytest.mark.parametrize("argv, message", CASES, ids=[" ".join(a[:2]) + f" #{i}" for i, (a, _) in enumerate(CASES)])
+def test_bad_input_is_one_line_and_exit_code_2(files, capsys, argv, message):
+    d = str(files["dir"])
+    assert cli.main([a.replace("{dir}", d) for a in argv]) == 2
+    err = capsys.readouterr().err.strip()
+    errors = [line for line in err.splitlines() if line.startswith("phri-demo")]
+    assert len(errors) == 1 and message.replace("{dir}", d) in errors[0]
+    assert "Traceback" not in err and errors[0] == err.splitlines()[-1]
+    assert not (files["dir"] / "o").exists()  # nothing was run or written
+
+
+def test_the_matrix_is_large():
+    assert len(CASES) >= 30
