@@ -267,23 +267,34 @@ def check_jobs(jobs) -> int:
 
 
 def record_all(specs: list[EpisodeSpec], config: GenerationConfig, jobs: int = 1,
-               progress: bool = True) -> list[EpisodeRecording]:
-    """Run the episodes, ``jobs`` at a time (joblib processes), in index order."""
+               progress: bool = True, checkpoints=None) -> list[EpisodeRecording]:
+    """Run the episodes, ``jobs`` at a time (joblib processes); returned in index order.
+    With ``checkpoints`` (:class:`demo.dataset.checkpoints.EpisodeCheckpoints`) each episode is
+    kept as it ends, and those a stopped run finished are not run again."""
     from joblib import Parallel, delayed
     from tqdm import tqdm
 
     check_jobs(jobs)
-    tasks = (delayed(record_episode)(spec, config.physics_hz, config.pipeline_hz) for spec in specs)
-    if jobs == 1:
+    done = {s.index: checkpoints.load(s.index) for s in specs} if checkpoints is not None else {}
+    done = {i: r for i, r in done.items() if r is not None}
+    todo = [s for s in specs if s.index not in done]
+    tasks = (delayed(_indexed)(spec, config.physics_hz, config.pipeline_hz) for spec in todo)
+    if jobs == 1 or len(todo) <= 1:
         results = (task[0](*task[1], **task[2]) for task in tasks)
     else:
-        results = Parallel(n_jobs=min(jobs, len(specs)), return_as="generator")(tasks)
-    recordings = []
-    with tqdm(total=len(specs), unit="episode", desc="episodes", disable=not progress, file=sys.stderr) as bar:
-        for recording in results:
-            recordings.append(recording)
+        results = Parallel(n_jobs=min(jobs, len(todo)), return_as="generator_unordered")(tasks)
+    with tqdm(total=len(specs), initial=len(done), unit="episode", desc="episodes", disable=not progress,
+              file=sys.stderr) as bar:
+        for index, recording in results:
+            done[index] = recording
+            if checkpoints is not None:
+                checkpoints.save(index, recording)
             bar.update(1)
-    return recordings
+    return [done[s.index] for s in specs]
+
+
+def _indexed(spec: EpisodeSpec, physics_hz: float, pipeline_hz: float) -> tuple[int, EpisodeRecording]:
+    return spec.index, record_episode(spec, physics_hz, pipeline_hz)
 
 
 def generate_dataset(config: GenerationConfig, out_csv: str | Path, jobs: int = 1,
@@ -295,12 +306,17 @@ def generate_dataset(config: GenerationConfig, out_csv: str | Path, jobs: int = 
     if not out_csv.parent.is_dir():
         raise MissingInputError(f"the output folder {out_csv.parent} does not exist")
     check_jobs(jobs)
+    from demo.dataset.checkpoints import EpisodeCheckpoints
+
     start = time.perf_counter()
     specs = episode_specs(config)
-    recordings = record_all(specs, config, jobs, progress)
+    # episode i depends on the seed and i only: a run with more episodes may take these up
+    checkpoints = EpisodeCheckpoints(out_csv, {k: v for k, v in config.recipe().items() if k != "episodes"})
+    recordings = record_all(specs, config, jobs, progress, checkpoints)
     scaling = fit_scaling(recordings)
     per_episode = [episode_rows(r, scaling) for r in recordings]
     write_files(out_csv, config, recordings, per_episode, scaling, command)
+    checkpoints.remove()
     y = np.concatenate([rows.y for rows in per_episode])
     X = np.vstack([rows.X for rows in per_episode])
     return GenerationSummary(

@@ -105,3 +105,29 @@ def test_the_command_reports_bad_arguments_in_one_line(tmp_path, capsys):
     assert "episodes must be a whole number >= 1" in capsys.readouterr().err
     assert cli_main(["dataset", "--episodes", "1", "--jobs", "0", "--out", str(tmp_path / "d.csv")]) == 2
     assert "jobs" in capsys.readouterr().err
+
+
+def test_a_stopped_generation_resumes_and_gives_the_same_bytes(tmp_path, monkeypatch):
+    from demo.dataset import generation
+
+    config = GenerationConfig(episodes=2, seconds=8.0, seed=0, physics_hz=250.0, pipeline_hz=4.0)
+    generate_dataset(config, tmp_path / "whole.csv", jobs=1, progress=False)
+    real = generation.record_episode
+    calls = []
+
+    def stop_at_second(spec, *args):
+        calls.append(spec.index)
+        if spec.index == 1:
+            raise KeyboardInterrupt  # Ctrl-C in the middle of the second episode
+        return real(spec, *args)
+
+    monkeypatch.setattr(generation, "record_episode", stop_at_second)
+    with pytest.raises(KeyboardInterrupt):
+        generate_dataset(config, tmp_path / "part.csv", jobs=1, progress=False)
+    assert (tmp_path / "part.episodes" / "episode_00000.pkl").is_file() and not (tmp_path / "part.csv").exists()
+    monkeypatch.setattr(generation, "record_episode", lambda spec, *a: calls.append(spec.index) or real(spec, *a))
+    calls.clear()
+    generate_dataset(config, tmp_path / "part.csv", jobs=1, progress=False)
+    assert calls == [1]  # the finished episode was not run again
+    assert (tmp_path / "part.csv").read_bytes() == (tmp_path / "whole.csv").read_bytes()
+    assert not (tmp_path / "part.episodes").exists()
