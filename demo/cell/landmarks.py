@@ -28,6 +28,7 @@ class Landmarks:
 
     pad_centres_m: Mapping[str, Point]  # robot link -> mean of its touch pads' positions
     pois_m: Mapping[str, Point]  # point of interest (tool_tip, workpiece, screen) -> position
+    pad_names: Mapping[str, tuple[str, ...]]  # robot link -> its pads' URDF link names
 
 
 @functools.lru_cache(maxsize=None)
@@ -38,13 +39,16 @@ def ready_landmarks() -> Landmarks:
     world = World(WorldConfig(self_collision=False, static_layer=False, recolour_pads=False))
     try:
         pads: dict[str, list[np.ndarray]] = defaultdict(list)
+        names: dict[str, list[str]] = defaultdict(list)
         for name, position in zip(world.skin.sensor_names, world.skin.sensor_positions()):
             pads[_PAD_OF_LINK.sub("", name)].append(position)
+            names[_PAD_OF_LINK.sub("", name)].append(name)
         centres = {link: _point(np.mean(positions, axis=0)) for link, positions in pads.items()}
         pois = {name: _point(position) for name, position in world.pois.positions().items()}
     finally:
         world.close()
-    return Landmarks(MappingProxyType(centres), MappingProxyType(pois))
+    return Landmarks(MappingProxyType(centres), MappingProxyType(pois),
+                     MappingProxyType({link: tuple(n) for link, n in names.items()}))
 
 
 def _point(v) -> Point:

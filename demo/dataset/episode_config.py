@@ -16,7 +16,7 @@ import numpy as np
 from demo.cell.camera import CameraConfig
 from demo.human.builds import BUILDS
 
-KINDS = ("guide", "distracted", "blind", "other_hand", "brush", "bump")
+KINDS = ("guide", "distracted", "blind", "other_hand", "brush", "bump", "phantom")
 
 Range = tuple[float, float]  # (low, high) of a uniform draw; __post_init__ checks low <= high
 
@@ -31,6 +31,7 @@ class EpisodeMix:
     other_hand: float = 1.0
     brush: float = 1.0
     bump: float = 1.5
+    phantom: float = 1.0
 
     def probabilities(self) -> np.ndarray:
         weights = np.array([getattr(self, k) for k in KINDS], dtype=float)
@@ -161,6 +162,15 @@ class BumpKind:
 
 
 @dataclass(frozen=True)
+class PhantomKind:
+    """``phantom``: a pad reads a touch that no hand of the user's makes (a bystander's hand, a
+    pad stuck on) while the user watches the task or looks around."""
+
+    duration_s: Range = (1.5, 4.0)  # how long the pad reads the touch
+    task_watch_share: float = 0.8  # the user watches the task meanwhile (the rest: elsewhere)
+
+
+@dataclass(frozen=True)
 class EpisodeConfig:
     """How episodes are drawn (SI units).
 
@@ -207,6 +217,7 @@ class EpisodeConfig:
     other_hand: OtherHandKind = field(default_factory=OtherHandKind)
     brush: BrushKind = field(default_factory=BrushKind)
     bump: BumpKind = field(default_factory=BumpKind)
+    phantom: PhantomKind = field(default_factory=PhantomKind)
 
     def __post_init__(self) -> None:
         if not self.duration_s > 0:

@@ -148,8 +148,10 @@ def record_episode(spec: EpisodeSpec, physics_hz: float, pipeline_hz: float) -> 
     # parallel workers print over the progress bar
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", UserWarning)
+        from demo.sensors.faults import parse_fault
+
         config = CaseConfig(case=Case.SAFETY_OFF, seed=spec.seed, physics_hz=physics_hz, pipeline_hz=pipeline_hz,
-                            video=None, progress=False)
+                            video=None, progress=False, faults=tuple(parse_fault(f) for f in spec.plan.faults))
         with CellEnv(spec.plan.scenario(spec.name), config) as env:
             env.reset()
             terminated = False

@@ -132,6 +132,22 @@ def bump(tl: Timeline) -> None:
     tl.segments.append(Segment(start, tl.t, "bump", f"{part} into {link}, watching {watch}"))
 
 
+def phantom(tl: Timeline) -> None:
+    """A pad touched by someone else, or stuck on, while the user attends to the task: a touch,
+    the gaze on a task point, and no hand of the user's near it. Unintentional."""
+    from demo.cell.landmarks import ready_landmarks
+
+    c = tl.c.phantom
+    pads = ready_landmarks().pad_names
+    link = str(tl.rng.choice(sorted(pads)))
+    pad = str(tl.rng.choice(pads[link]))
+    start, duration = tl.t, tl.u(c.duration_s)
+    watch = tl.look_somewhere(c.task_watch_share)
+    tl.faults.append((start, f"pad_stuck_on:{pad}@{start:.3f}-{start + duration:.3f}"))
+    tl.t += duration
+    tl.segments.append(Segment(start, tl.t, "phantom", f"{pad} touched by nobody near, watching {watch}"))
+
+
 def idle(tl: Timeline, bounds: tuple[float, float]) -> None:
     """Stand and look around: at the task or elsewhere (no touch)."""
     duration = tl.u(bounds)
@@ -141,4 +157,5 @@ def idle(tl: Timeline, bounds: tuple[float, float]) -> None:
 
 INTERACTIONS: dict[str, Callable[[Timeline], None]] = {
     "guide": guide, "distracted": distracted, "blind": blind, "other_hand": other_hand, "brush": brush, "bump": bump,
+    "phantom": phantom,
 }

@@ -38,6 +38,7 @@ class EpisodePlan:
     fixation_jitter_rad: float
     calls: tuple[ScriptCall, ...]
     segments: tuple[Segment, ...]
+    faults: tuple[str, ...] = ()  # sensor faults of the episode (demo.sensors.faults specs)
 
     def script(self, seed: int = 0) -> Script:
         script = Script(seed, task_pois=self.task_pois, fixation_jitter_rad=self.fixation_jitter_rad)

@@ -82,6 +82,7 @@ class Timeline:
         self.calls: list[ScriptCall] = []
         self.segments: list[Segment] = []
         self.grasped_links: set[str] = set()
+        self.faults: list[tuple[float, str]] = []  # (start, fault spec) of the episode's sensor faults
         self.t = 0.0
         self.xy = self.random_spot()
         walking = config.walking
