@@ -127,6 +127,8 @@ def compare(out_dir: Path, scenario_names=SCENARIOS, seed: int = 0, train_data: 
     for name in scenario_names:
         write_summary(out_dir / name / "summary.json", {name: summary[name]})
     write_summary(out_dir / "summary.json", summary)
+    from demo.recording.report_page import write_report_page
+    write_report_page(out_dir, summary, scenario_names)
     wall = time.perf_counter() - start
     sim = sum(c["sim_s"] for s in summary.values() for c in s.values())
     print(f"{sim:.1f} simulated seconds in {wall:.1f} s wall ({sim / wall:.2f}x real time) -> {out_dir}")
