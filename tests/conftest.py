@@ -28,3 +28,13 @@ def world():
     w = World(WorldConfig(recolour_pads=False))
     yield w
     w.close()
+
+
+@pytest.fixture(scope="session")
+def body_collision_compared(tmp_path_factory):
+    """One paired run of the shortest scenario with video through `compare` (about 30 s), shared
+    by the tests of its files and of its report page: (output folder, returned summary)."""
+    from demo.runs.comparison import compare
+
+    out = tmp_path_factory.mktemp("compared")
+    return out, compare(out, ("body_collision",), jobs=2, video=True)

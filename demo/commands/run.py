@@ -23,6 +23,7 @@ def run(args) -> int:
 
     from demo import scenarios
     from demo.recording.metrics import write_summary
+    from demo.recording.report_page import write_report_page
     from demo.runs.cases import CaseJob, run_one_case
     from demo.runs.comparison import write_comparison
     from demo.runs.outputs import write_run_json
@@ -40,5 +41,6 @@ def run(args) -> int:
     both = {name: {stem: summary}}
     write_summary(options.out / name / "summary.json", both)
     write_summary(options.out / "summary.json", both)
+    write_report_page(options.out, both, [scenario])
     print(json.dumps(both, indent=2, default=str))
     return 0

@@ -13,6 +13,7 @@ from collections import Counter
 from concurrent.futures import as_completed
 from pathlib import Path
 
+from demo.recording.report_page import write_report_page
 from demo.runs.cases import CaseJob, run_one_case, run_one_case_in_worker
 from demo.runs.pool import Interrupted, interruptible, stop_now, worker_pool
 from demo.safety import CASE_STEMS, CASES
@@ -71,7 +72,8 @@ def compare(out_dir: Path, scenario_specs=SCENARIOS, seed: int = 0, train_data: 
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    names = {spec: scenarios.load(spec).name for spec in scenario_specs}
+    loaded = {spec: scenarios.load(spec) for spec in scenario_specs}
+    names = {spec: s.name for spec, s in loaded.items()}
     start = time.perf_counter()
     case_jobs = [CaseJob(spec, case, out_dir, seed, train_data, video, progress_position=i, faults=tuple(faults),
                          model_file=model_file)
@@ -87,9 +89,11 @@ def compare(out_dir: Path, scenario_specs=SCENARIOS, seed: int = 0, train_data: 
             else:
                 _run_in_parallel(case_jobs, out_dir, jobs, outcome)
     except Interrupted:
-        _write_summaries(out_dir, scenario_specs, names, outcome, finished_only=True)
+        summary = _write_summaries(out_dir, scenario_specs, names, outcome, finished_only=True)
+        write_report_page(out_dir, summary, loaded.values())
         raise
     summary = _write_summaries(out_dir, scenario_specs, names, outcome)
+    write_report_page(out_dir, summary, loaded.values())
     wall = time.perf_counter() - start
     sim = sum(c["sim_s"] for s in summary.values() for c in s.values())
     print(f"{sim:.1f} simulated seconds in {wall:.1f} s wall ({sim / wall:.2f}x real time) -> {out_dir}")

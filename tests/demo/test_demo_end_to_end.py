@@ -70,8 +70,8 @@ def test_body_collision_is_never_intentional_and_the_stiff_arm_holds(tmp_path):
     assert max(r.force_n for r in records) > 20.0  # the body really pushed on the arm
 
 
-def test_compare_writes_videos_plots_frames_and_summary(tmp_path):
-    summary = compare(tmp_path, ("body_collision",), jobs=2, video=True)
+def test_compare_writes_videos_plots_frames_and_summary(body_collision_compared):
+    tmp_path, summary = body_collision_compared
     folder = tmp_path / "body_collision"
     for name in ("case1.mp4", "case2.mp4", "side_by_side.mp4", "side_by_side.gif", "timeline.png",
                  "frames.csv", "summary.json"):
