@@ -15,7 +15,6 @@ import pytest
 
 from demo import cli
 from demo.runs.cases import CaseJob, run_one_case
-from demo.runs.comparison import compare
 from demo.safety import CASES, Case
 from demo.recording.records import read_frames_csv
 
