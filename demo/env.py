@@ -145,9 +145,10 @@ class CellEnv:
             self._observation, self._seen, self._perception_error = None, None, exc
 
     def _problem(self) -> str:
+        """Why this frame's inputs were not all known."""
         if self._seen is not None and self._seen.refused:
             return self._seen.refused
-        return self.perception.pads_problem
+        return self.perception.pads_problem or "not perceived: no user, a hand during a touch, or the gaze"
 
     def _decide(self, compliant: bool | None):
         if self._perception_error is not None:

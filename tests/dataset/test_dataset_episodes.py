@@ -48,7 +48,8 @@ def test_plans_cover_every_kind_build_and_both_arms():
 
 
 def test_a_mix_with_one_kind_gives_only_that_kind():
-    only_bumps = EpisodeConfig(mix=EpisodeMix(guide=0, distracted=0, blind=0, other_hand=0, brush=0, bump=1))
+    only_bumps = EpisodeConfig(mix=EpisodeMix(guide=0, distracted=0, blind=0, other_hand=0, brush=0, bump=1,
+                                                     phantom=0))
     assert {s.kind for p in _plans(5, only_bumps) for s in p.segments} == {"bump"}
 
 
@@ -94,7 +95,7 @@ def test_bad_configuration_is_named():
     with pytest.raises(ValueError, match="EpisodeMix"):
         EpisodeConfig(mix=EpisodeMix(guide=-1.0))
     with pytest.raises(ValueError, match="EpisodeMix"):
-        EpisodeConfig(mix=EpisodeMix(0, 0, 0, 0, 0, 0))
+        EpisodeConfig(mix=EpisodeMix(*[0] * len(KINDS)))
     with pytest.raises(ValueError, match="duration_s"):
         EpisodeConfig(duration_s=0.0)
     with pytest.raises(ValueError, match=r"EpisodeConfig\.blind\.hold_s"):

@@ -102,7 +102,7 @@ def test_bad_outputs_and_jobs_are_named_before_any_simulation(tmp_path):
 
 def test_the_command_reports_bad_arguments_in_one_line(tmp_path, capsys):
     assert cli_main(["dataset", "--episodes", "0", "--out", str(tmp_path / "d.csv")]) == 2
-    assert "episodes must be a whole number >= 1" in capsys.readouterr().err
+    assert "--episodes must be > 0" in capsys.readouterr().err
     assert cli_main(["dataset", "--episodes", "1", "--jobs", "0", "--out", str(tmp_path / "d.csv")]) == 2
     assert "jobs" in capsys.readouterr().err
 
