@@ -18,15 +18,13 @@ This module knows nothing of scripts or worlds: :mod:`demo.human.person` drives 
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pybullet as p
 
 from demo.human.avatar_body import create_body, head_centre_local, keypoint_frames, link_specs
 from demo.human.avatar_drive import AvatarConfig, JointMotors, PelvisServo
-from demo.human.avatar_ik import (axis_angle_matrix, cross, head_angles_to_look_at, matrix_to_quaternion,
-                                  quaternion_to_matrix, rotation_matrix, solve_arm)
+from demo.human.avatar_ik import (ArmGeometry, PalmSolution, axis_angle_matrix, head_angles_to_look_at,
+                                  matrix_to_quaternion, quaternion_to_matrix, rotation_matrix, solve_palm)
 from demo.human.builds import BodyBuild, BodyDimensions, get_build
 from pipeline.skeleton import BODY_25
 
@@ -172,51 +170,52 @@ class Avatar:
         local = shoulder + np.array([0.06 * reach, sign * 0.12 * reach, -0.95 * reach])
         return base_pos + base_rot @ local
 
-    def set_palm_target(self, hand: str, target_world, surface_normal=None, apply: bool = True) -> float:
+    def set_palm_target(self, hand: str, target_world, surface_normal=None, apply: bool = True,
+                        elbow_hint=None) -> float:
         """Place the palm at ``target_world`` by closed-form IK; returns the residual (m).
 
         Without ``surface_normal`` the wrist stays straight. With it (the outward normal of a
         surface the palm should lie on, world frame), the wrist bends so that the hand lies
         along the surface, in the direction the forearm points: fingers flat on the robot's
-        link rather than poking into it. The residual is how far the palm would stay from the
-        target (0 when reachable).
+        link rather than poking into it. ``elbow_hint`` (pelvis frame) is where the elbow should
+        point (default: down and out, a relaxed arm). The residual is how far the palm would
+        stay from the target (0 when reachable).
         """
         side = _check_hand(hand)
-        sign = -1.0 if side == "right" else 1.0
-        d = self.dims
-        base_pos, base_rot = self.base_pose()
-        target = base_rot.T @ (np.asarray(target_world, dtype=float) - base_pos)
-        shoulder = np.array([0.0, sign * d.shoulder_half_width, d.shoulder_height - d.hip_height])
-        hint = np.array([-0.3, sign * 0.5, -1.0])
-        palm_reach = 0.45 * d.hand
-        if surface_normal is None:
-            rot, flexion = solve_arm(shoulder, target, d.upper_arm, d.forearm + palm_reach, hint,
-                                     self.config.max_elbow_flexion)
-            wrist = np.array([0.0, 0.0, 0.0, 1.0])
-        else:
-            normal = base_rot.T @ np.asarray(surface_normal, dtype=float)
-            normal /= np.linalg.norm(normal)
-            # the hand lies along the surface, pointing where the forearm pointed last time
-            along = self._forearm_dir[side] - np.dot(self._forearm_dir[side], normal) * normal
-            if np.linalg.norm(along) < 1e-3:
-                along = cross(normal, (0.0, 0.0, 1.0)) if abs(normal[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
-            along /= np.linalg.norm(along)
-            rot, flexion = solve_arm(shoulder, target - palm_reach * along, d.upper_arm, d.forearm, hint,
-                                     self.config.max_elbow_flexion)
-            forearm_rot = rot @ axis_angle_matrix((0.0, -1.0, 0.0), flexion)
-            self._forearm_dir[side] = -forearm_rot[:, 2]
-            wrist = _rotation_between_z_and(forearm_rot.T @ -along, self.config.max_wrist_bend)
-        self._motors.set_rotation(f"{side}_upper_arm", matrix_to_quaternion(rot))
-        self._motors.set_rotation(f"{side}_hand", wrist)
-        self._motors.set_angle(f"{side}_lower_arm", flexion)
+        solution = self._solve_palm(side, target_world, surface_normal, elbow_hint, self.base_pose())
+        if surface_normal is not None:
+            self._forearm_dir[side] = solution.forearm_dir
+        self._motors.set_rotation(f"{side}_upper_arm", matrix_to_quaternion(solution.shoulder))
+        self._motors.set_rotation(f"{side}_hand", solution.wrist)
+        self._motors.set_angle(f"{side}_lower_arm", solution.flexion)
         if apply:
             self.apply_motors()
-        # where the palm lands with this solution, in the body frame
-        forearm_rot = rot @ axis_angle_matrix((0.0, -1.0, 0.0), flexion)
-        palm = (shoulder + rot @ np.array([0.0, 0.0, -d.upper_arm])
-                + forearm_rot @ (np.array([0.0, 0.0, -d.forearm])
-                                 + rotation_matrix(wrist) @ np.array([0.0, 0.0, -palm_reach])))
-        return float(np.linalg.norm(palm - target))
+        return solution.residual
+
+    def palm_residual(self, hand: str, target_world, surface_normal=None, base_xy=None) -> float:
+        """How far (m) the palm would stay from ``target_world`` with the pelvis at ``base_xy``
+        (default: its planned pose), changing nothing: may the person reach it from there?"""
+        side = _check_hand(hand)
+        planned_xy, yaw = self.base_target
+        xy = planned_xy if base_xy is None else np.asarray(base_xy, dtype=float)
+        base = (np.array([xy[0], xy[1], self.base_pose()[0][2]]), axis_angle_matrix((0.0, 0.0, 1.0), yaw))
+        return self._solve_palm(side, target_world, surface_normal, None, base).residual
+
+    def arm_geometry(self, hand: str) -> ArmGeometry:
+        """The arm of ``hand`` in the pelvis frame (x forward, y left, z up)."""
+        sign = -1.0 if _check_hand(hand) == "right" else 1.0
+        d = self.dims
+        return ArmGeometry(np.array([0.0, sign * d.shoulder_half_width, d.shoulder_height - d.hip_height]),
+                           d.upper_arm, d.forearm, 0.45 * d.hand, self.config.max_elbow_flexion,
+                           self.config.max_wrist_bend)
+
+    def _solve_palm(self, side: str, target_world, surface_normal, elbow_hint, base) -> PalmSolution:
+        base_pos, base_rot = base
+        sign = -1.0 if side == "right" else 1.0
+        target = base_rot.T @ (np.asarray(target_world, dtype=float) - base_pos)
+        normal = None if surface_normal is None else base_rot.T @ np.asarray(surface_normal, dtype=float)
+        hint = np.array([-0.3, sign * 0.5, -1.0]) if elbow_hint is None else np.asarray(elbow_hint, dtype=float)
+        return solve_palm(self.arm_geometry(side), target, hint, normal, self._forearm_dir[side])
 
     def head_angles_for(self, point_world) -> tuple[float, float]:
         """Neck (yaw, pitch) that aim the line of sight at ``point_world`` (clamped to limits)."""
@@ -258,18 +257,6 @@ class Avatar:
             # contact normal points from the second body (other) toward the first (the avatar)
             total -= np.asarray(c[7]) * c[9] + np.asarray(c[11]) * c[10] + np.asarray(c[13]) * c[12]
         return total
-
-
-def _rotation_between_z_and(direction: np.ndarray, max_angle: float) -> np.ndarray:
-    """Quaternion of the smallest rotation taking +z onto ``direction`` (angle capped)."""
-    direction = direction / np.linalg.norm(direction)
-    axis = cross((0.0, 0.0, 1.0), direction)
-    sin_angle = float(np.linalg.norm(axis))
-    angle = min(math.atan2(sin_angle, float(direction[2])), max_angle)
-    if sin_angle < 1e-9:
-        return np.array([0.0, 0.0, 0.0, 1.0])
-    axis /= sin_angle
-    return np.array([*(axis * math.sin(angle / 2)), math.cos(angle / 2)])
 
 
 def _check_hand(hand: str) -> str:

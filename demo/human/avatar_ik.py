@@ -9,6 +9,7 @@ chain can. Everything here is plain numpy, in the avatar's body frame (x forward
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -136,6 +137,74 @@ def solve_arm(
     z_axis = -upper_dir
     y_axis = cross(z_axis, x_axis)
     return np.column_stack([x_axis, y_axis, z_axis]), flexion
+
+
+@dataclass(frozen=True)
+class ArmGeometry:
+    """One arm in the body frame: the shoulder joint (m), segment lengths (m; ``palm_reach`` from
+    the wrist to the palm centre) and the joint limits (rad)."""
+
+    shoulder: np.ndarray
+    upper: float
+    forearm: float
+    palm_reach: float
+    max_flexion: float
+    max_wrist_bend: float
+
+
+@dataclass(frozen=True)
+class PalmSolution:
+    """Joint targets that place the palm, and how far from the target it lands (``residual``, m)."""
+
+    shoulder: np.ndarray      # 3x3 shoulder rotation
+    flexion: float            # elbow (rad)
+    wrist: np.ndarray         # quaternion (x, y, z, w)
+    forearm_dir: np.ndarray   # unit, body frame: where the forearm points
+    residual: float
+
+
+def solve_palm(arm: ArmGeometry, target: np.ndarray, elbow_hint: np.ndarray, normal: np.ndarray | None = None,
+               forearm_dir: np.ndarray | None = None) -> PalmSolution:
+    """Arm joints that put the palm centre at ``target`` (body frame), with side effects on nothing.
+
+    Without ``normal`` the wrist stays straight. With it (the outward normal of a surface the
+    palm should lie on) the hand lies along the surface, pointing where ``forearm_dir`` (the
+    forearm's last direction) points along it: fingers flat on the surface, not poking into it.
+    """
+    target = np.asarray(target, dtype=float)
+    if normal is None:
+        rot, flexion = solve_arm(arm.shoulder, target, arm.upper, arm.forearm + arm.palm_reach, elbow_hint,
+                                 arm.max_flexion)
+        wrist = np.array([0.0, 0.0, 0.0, 1.0])
+        forearm_rot = rot @ axis_angle_matrix((0.0, -1.0, 0.0), flexion)
+    else:
+        normal = np.asarray(normal, dtype=float)
+        normal = normal / np.linalg.norm(normal)
+        forearm_dir = np.array([1.0, 0.0, 0.0]) if forearm_dir is None else forearm_dir
+        along = forearm_dir - np.dot(forearm_dir, normal) * normal
+        if np.linalg.norm(along) < 1e-3:
+            along = cross(normal, (0.0, 0.0, 1.0)) if abs(normal[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+        along = along / np.linalg.norm(along)
+        rot, flexion = solve_arm(arm.shoulder, target - arm.palm_reach * along, arm.upper, arm.forearm, elbow_hint,
+                                 arm.max_flexion)
+        forearm_rot = rot @ axis_angle_matrix((0.0, -1.0, 0.0), flexion)
+        wrist = _rotation_between_z_and(forearm_rot.T @ -along, arm.max_wrist_bend)
+    palm = (arm.shoulder + rot @ np.array([0.0, 0.0, -arm.upper])
+            + forearm_rot @ (np.array([0.0, 0.0, -arm.forearm])
+                             + rotation_matrix(wrist) @ np.array([0.0, 0.0, -arm.palm_reach])))
+    return PalmSolution(rot, flexion, wrist, -forearm_rot[:, 2], float(np.linalg.norm(palm - target)))
+
+
+def _rotation_between_z_and(direction: np.ndarray, max_angle: float) -> np.ndarray:
+    """Quaternion of the smallest rotation taking +z onto ``direction`` (angle capped)."""
+    direction = direction / np.linalg.norm(direction)
+    axis = cross((0.0, 0.0, 1.0), direction)
+    sin_angle = float(np.linalg.norm(axis))
+    angle = min(math.atan2(sin_angle, float(direction[2])), max_angle)
+    if sin_angle < 1e-9:
+        return np.array([0.0, 0.0, 0.0, 1.0])
+    axis /= sin_angle
+    return np.array([*(axis * math.sin(angle / 2)), math.cos(angle / 2)])
 
 
 def head_angles_to_look_at(
