@@ -22,7 +22,7 @@ palms) or world points (m).
 The script is also the ground truth. The user's touch is *intentional* while a hand
 deliberately manipulates the robot (grasped or guiding) and the gaze is on one of the task's
 points of interest (``task_pois``), and no body part is bumping the robot; anything else
-(no touch, a bump, distracted pushing) is unintentional. :meth:`Script.intent` answers from the
+(no touch, a bump or a resting elbow, distracted pushing) is unintentional. :meth:`Script.intent` answers from the
 timeline alone, so it is recorded beside the observation and never fed into it.
 
 Randomness (small variations of where a hand lands and where the eyes fixate) is drawn from
@@ -97,11 +97,15 @@ class WalkTo(Action):
 
 @dataclass(frozen=True)
 class Bump(Action):
-    """Lean or step so that body part ``part`` (an avatar link) presses into ``robot_link``.
+    """Lean or step so that body part ``part`` presses into ``robot_link``.
 
-    Moves toward the link's touch pad nearest the part, slowing down as they meet, and presses
-    with about ``force_n`` (at most ``push_m`` past first contact) until 60 % of ``duration``;
-    steps back over the last 40 %.
+    ``part``: an avatar link (``torso``, ``pelvis`` for the hips, ``right_upper_arm``, ...), or
+    ``right_elbow``/``left_elbow`` (the upper arm's distal end; the arm is raised sideways to the
+    pad's height first: stand side-on) or ``right_forearm``/``left_forearm`` (held across the
+    chest at the pad's height: face the link); see :mod:`demo.human.body_parts`. Moves toward the
+    link's touch pad nearest the part, slowing down as they meet, and presses with about
+    ``force_n`` (at most ``push_m`` past first contact); steps back over the last ``back_s``
+    (None: the last 40 % of ``duration``). Unintentional, wherever the eyes are.
     """
 
     part: str = "torso"
@@ -109,7 +113,13 @@ class Bump(Action):
     duration: float = 2.0
     push_m: float = 0.08
     force_n: float = 100.0
+    back_s: float | None = None
     channel: ClassVar[str] = "body"
+
+    @property
+    def pressing_s(self) -> float:
+        """How long after its start the bump presses before stepping back."""
+        return 0.6 * self.duration if self.back_s is None else self.duration - min(self.back_s, self.duration)
 
 
 @dataclass(frozen=True)
@@ -256,6 +266,13 @@ class Script:
              force_n: float = 100.0) -> "Script":
         return self._add(Bump(self._cursor, str(part), str(robot_link), _positive("bump duration", duration),
                               float(push_m), _positive("bump force_n", force_n)))
+
+    def rest_elbow(self, hand: str, robot_link: str, duration: float = 6.0, force_n: float = 15.0) -> "Script":
+        """Rest the elbow of ``hand``'s arm on ``robot_link``, lightly (``force_n``), for ``duration`` s:
+        a bump with that elbow (stand side-on to the link) that steps back over its last 0.8 s."""
+        duration = _positive("rest_elbow duration", duration)
+        return self._add(Bump(self._cursor, f"{_hand(hand)}_elbow", str(robot_link), duration, 0.05,
+                              _positive("rest_elbow force_n", force_n), min(0.8, 0.4 * duration)))
 
     def reach(self, hand: str, target, duration: float = 1.0) -> "Script":
         return self._add(Reach(self._cursor, _hand(hand), _target(target), _positive("reach duration", duration),

@@ -194,12 +194,15 @@ class Avatar:
 
     def palm_residual(self, hand: str, target_world, surface_normal=None, base_xy=None) -> float:
         """How far (m) the palm would stay from ``target_world`` with the pelvis at ``base_xy``
-        (default: its planned pose), changing nothing: may the person reach it from there?"""
+        (default: its planned pose), once there, changing nothing: may the person reach it?"""
         side = _check_hand(hand)
         planned_xy, yaw = self.base_target
         xy = planned_xy if base_xy is None else np.asarray(base_xy, dtype=float)
         base = (np.array([xy[0], xy[1], self.base_pose()[0][2]]), axis_angle_matrix((0.0, 0.0, 1.0), yaw))
-        return self._solve_palm(side, target_world, surface_normal, None, base).residual
+        solution = self._solve_palm(side, target_world, surface_normal, None, base)
+        for _ in range(3):  # the hand lies along the forearm's direction there, not the current one
+            solution = self._solve_palm(side, target_world, surface_normal, None, base, solution.forearm_dir)
+        return solution.residual
 
     def arm_geometry(self, hand: str) -> ArmGeometry:
         """The arm of ``hand`` in the pelvis frame (x forward, y left, z up)."""
@@ -209,13 +212,15 @@ class Avatar:
                            d.upper_arm, d.forearm, 0.45 * d.hand, self.config.max_elbow_flexion,
                            self.config.max_wrist_bend)
 
-    def _solve_palm(self, side: str, target_world, surface_normal, elbow_hint, base) -> PalmSolution:
+    def _solve_palm(self, side: str, target_world, surface_normal, elbow_hint, base,
+                    forearm_dir=None) -> PalmSolution:
         base_pos, base_rot = base
         sign = -1.0 if side == "right" else 1.0
         target = base_rot.T @ (np.asarray(target_world, dtype=float) - base_pos)
         normal = None if surface_normal is None else base_rot.T @ np.asarray(surface_normal, dtype=float)
         hint = np.array([-0.3, sign * 0.5, -1.0]) if elbow_hint is None else np.asarray(elbow_hint, dtype=float)
-        return solve_palm(self.arm_geometry(side), target, hint, normal, self._forearm_dir[side])
+        forearm_dir = self._forearm_dir[side] if forearm_dir is None else forearm_dir
+        return solve_palm(self.arm_geometry(side), target, hint, normal, forearm_dir)
 
     def head_angles_for(self, point_world) -> tuple[float, float]:
         """Neck (yaw, pitch) that aim the line of sight at ``point_world`` (clamped to limits)."""

@@ -15,6 +15,9 @@ The goal is kept within F_max / K of the point (``max_lead_m``): a person pushin
 arm does not imagine it ever further away, so when the arm gives way it does not lunge toward
 an accumulated goal.
 
+A hand letting go loosens its grip: :attr:`GraspForce.grip` (1 = holding, 0 = let go) scales
+the force down while the palm lifts off.
+
 PyBullet clears external forces after each ``stepSimulation``: :meth:`GraspForce.apply` must be
 called every physics step (from the world's pre-step hook).
 """
@@ -78,6 +81,7 @@ class GraspForce:
         self.config = config
         self.goal = self.point_state()[0]
         self.goal_velocity = np.zeros(3)
+        self.grip = 1.0  # share of the spring force the hand still exerts
         self.last_force = np.zeros(3)
 
     def point_state(self) -> tuple[np.ndarray, np.ndarray]:
@@ -96,7 +100,7 @@ class GraspForce:
         """Push the link at the grasped point for the coming physics step; returns the force (N)."""
         point, velocity = self.point_state()
         self.goal = clamp_lead(self.goal, point, self.config.max_lead_m)
-        force = spring_damper_force(self.goal, self.goal_velocity, point, velocity, self.config)
+        force = self.grip * spring_damper_force(self.goal, self.goal_velocity, point, velocity, self.config)
         p.applyExternalForce(self.body_id, self.link_index, force.tolist(), point.tolist(), p.WORLD_FRAME,
                              physicsClientId=self.client)
         self.last_force = force

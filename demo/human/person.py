@@ -4,12 +4,15 @@
     world.step(1000)                 # the human acts from the world's pre-step hook
     human.intent(world.t)            # ground truth, from the script alone
     human.interaction_force()        # (3,) N on the robot: grasp springs + body contacts
+    human.reach_misses               # reaches and grasps that ended off their pad (ReachMiss)
 
 Every physics step the hook carries the body's weight, steers the pelvis and applies the
 grasping hands' spring forces (:mod:`demo.human.hand_force`); every ``control_period_s`` it reads the
 script and hands each channel's running action to the driver of that channel: the body
 (:mod:`~demo.human.body_driver`: the pelvis pose), each hand (:mod:`~demo.human.hand_driver`: the palm,
-by inverse kinematics) and the gaze (:mod:`~demo.human.gaze_driver`: the neck angles). Script times
+by inverse kinematics) and the gaze (:mod:`~demo.human.gaze_driver`: the neck angles); the body
+and the hands tell each other what they need through one :class:`~demo.human.coupling.Coupling`
+(the hands' holds, how much closer to step, a bump's arm posture, the reaches that missed). Script times
 are the world's clock: create the human at t = 0. All positions are world (m); times are the
 world's (s).
 """
@@ -24,9 +27,9 @@ from demo.human.avatar import HANDS, Avatar, AvatarConfig
 from demo.human.body_driver import BodyDriver, starting_pose
 from demo.human.builds import BodyBuild
 from demo.human.config import HumanConfig
+from demo.human.coupling import Coupling, ReachMiss
 from demo.human.gaze_driver import GazeDriver
 from demo.human.hand_driver import HandDriver
-from demo.human.hand_force import GraspForce
 from demo.human.palm_anchor import RobotSurface
 from demo.human.targets import Targets
 from demo.script import Action, Script
@@ -58,10 +61,11 @@ class ScriptedHuman:
         self.avatar.collide_only_with([self.robot.body_id])
         targets = Targets(world.pois, self.robot, self.avatar)
         surface = RobotSurface(self.robot, self.avatar, self.config.palm_gap_m)
-        self.grasps: dict[str, GraspForce] = {}  # hand -> its hold on the robot, in grasping order
-        self._body = BodyDriver(self.avatar, self.robot, self.config, start_xy, start_yaw)
+        self._coupling = Coupling()
+        self.grasps = self._coupling.grasps  # hand -> its hold on the robot (GraspForce), in grasping order
+        self._body = BodyDriver(self.avatar, self.robot, self.config, self._coupling, start_xy, start_yaw)
         self._gaze = GazeDriver(self.avatar, targets, self.config)
-        hands = [HandDriver(hand, self.avatar, self.robot, surface, targets, self.grasps, self.config)
+        hands = [HandDriver(hand, self.avatar, self.robot, surface, targets, self._coupling, self.config)
                  for hand in HANDS]
         # Starts, then drives, run in this order every control tick.
         self._drivers: tuple[ChannelDriver, ...] = (self._body, *hands, self._gaze)
@@ -76,6 +80,12 @@ class ScriptedHuman:
     def contact_force(self) -> np.ndarray:
         """(3,) N the body's contacts exert on the robot, as of the last control tick."""
         return self._body.contact_force
+
+    @property
+    def reach_misses(self) -> list[ReachMiss]:
+        """Reaches that ended, and grasps that started, off their pad (by more than
+        ``HumanConfig.reach_miss_m``), in time order: each also gave a warning."""
+        return list(self._coupling.reach_misses)
 
     def intent(self, t: float) -> bool:
         """Ground truth: is the touch intentional at ``t``? (from the script, never observed)"""
