@@ -22,8 +22,8 @@ palms) or world points (m).
 The script is also the ground truth. The user's touch is *intentional* while a hand
 deliberately manipulates the robot (grasped or guiding) and the gaze is on one of the task's
 points of interest (``task_pois``), and no body part is bumping the robot; anything else
-(no touch, a bump or a resting elbow, distracted pushing) is unintentional. :meth:`Script.intent` answers from the
-timeline alone, so it is recorded beside the observation and never fed into it.
+(no touch, a bump or a resting elbow, distracted pushing) is unintentional. :meth:`Script.intent`
+answers from the timeline alone, so it is recorded beside the observation and never fed into it.
 
 Randomness (small variations of where a hand lands and where the eyes fixate) is drawn from
 the script's own ``numpy.random.Generator`` when an action is added, so one seed gives one
