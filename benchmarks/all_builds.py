@@ -60,7 +60,8 @@ def table(results: dict) -> str:
     for build, by_scenario in results.items():
         dg, bc = by_scenario["distracted_guidance"], by_scenario["body_collision"]
         misses = {f"{m['kind']} {1000 * m['miss_m']:.0f} mm" for case in dg.values() for m in case["reach_misses"]}
-        lines.append(f"| {build} | {contact(dg['case2'])} | {contact(dg['case1'])} | {', '.join(sorted(misses)) or 'none'} "
+        lines.append(f"| {build} | {contact(dg['case2'])} | {contact(dg['case1'])} "
+                     f"| {', '.join(sorted(misses)) or 'none'} "
                      f"| {bc['case1']['intentional_frames_smoothed']} | {bc['case1']['ee_deviation_m']:.3f} m "
                      f"| {bc['case2']['ee_deviation_m']:.3f} m "
                      f"| {bc['case1']['touched_frames']}/{bc['case2']['touched_frames']} |")
