@@ -20,6 +20,7 @@ SUBCOMMANDS = {
     "train": "Train a classifier on a dataset CSV and save the model file.",
     "eval": "Train on one dataset and evaluate on another.",
     "dataset": "Generate synthetic training data from randomized simulated episodes.",
+    "sweep": "Safety stop on and off over many random episodes and sensor faults: CSV, summary, report.",
 }
 
 

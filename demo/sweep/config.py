@@ -1,0 +1,168 @@
+"""What a sweep runs, checked before any work: every mistake is one :class:`InputError` naming
+its option.
+
+``--faults`` takes fault specs as ``phri-demo run --fault`` does (:mod:`demo.sensors.faults`),
+comma-separated, plus ``none`` (no fault). A fault without a window gets a random one per
+episode (:mod:`demo.sweep.episodes`); one with ``@T0-T1`` keeps that window in every episode.
+A fault named without its parameters takes the sweep's defaults (:data:`DEFAULT_PARAMS`, the
+faults' own defaults); the pad faults need the pad's name.
+"""
+from __future__ import annotations
+
+import math
+import os
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from pipeline.errors import InputError
+
+NO_FAULT = "none"
+BACKENDS = ("loky", "ray")
+PHYSICS_HZ = 250.0   # as the dataset generator: the lowest rate at which the stiff arm stays stable
+PIPELINE_HZ = 4.0    # the paper's camera pipeline rate, as the dataset
+# A fault named without parameters in --faults gets these (the fault classes' own defaults).
+DEFAULT_PARAMS: dict[str, tuple[str, ...]] = {
+    "camera_delay": ("0.5",), "gaze_bias": ("0.5",), "keypoint_jump": ("right_wrist", "0.64"),
+    "keypoint_jitter": ("0.05",), "spurious_skeletons": ("3",), "arm_bus_dead": ("right",), "pad_delay": ("0.5",),
+}
+
+
+@dataclass(frozen=True)
+class FaultChoice:
+    """One entry of --faults: ``spec`` names it in the CSV (with its parameters), ``window``
+    is the fixed (t0, t1) it was given, None to draw one per episode."""
+
+    spec: str
+    window: tuple[float, float] | None = None
+
+    @property
+    def is_none(self) -> bool:
+        return self.spec == NO_FAULT
+
+    def spec_with(self, window: tuple[float, float] | None) -> str | None:
+        """The text :func:`demo.sensors.faults.parse_fault` reads (None: no fault)."""
+        if self.is_none:
+            return None
+        body = self.spec.split("@")[0]
+        return body if window is None else f"{body}@{window[0]!r}-{window[1]!r}"
+
+
+def parse_fault_choice(text: str, seconds: float) -> FaultChoice:
+    from demo.sensors.faults import FAULTS, parse_fault
+
+    text = text.strip()
+    if text == NO_FAULT:
+        return FaultChoice(NO_FAULT)
+    body, at, window_text = text.partition("@")
+    name, *params = body.split(":")
+    if name in FAULTS and not params and name in DEFAULT_PARAMS:
+        body = ":".join((name, *DEFAULT_PARAMS[name]))
+    spec = body + (at + window_text if at else "")
+    try:
+        fault = parse_fault(spec)
+    except InputError as exc:
+        raise InputError(f"--faults: {exc}") from None
+    window = None
+    if at:
+        if fault.t0 >= seconds:
+            raise InputError(f"--faults: {text!r}: the window starts at or after the episode's end ({seconds:g} s, "
+                             "--seconds)")
+        window = (float(fault.t0), float(fault.t1))
+    _check_pad(fault, text)
+    return FaultChoice(spec, window)
+
+
+def _check_pad(fault, text: str) -> None:
+    if getattr(fault, "pad", None) is None:
+        return
+    from demo.cell.robot import DEFAULT_URDF
+    from demo.sensors.faults import check_targets
+
+    try:
+        check_targets([fault], re.findall(r'<link name="(\w+_sensor)"', DEFAULT_URDF.read_text()))
+    except InputError as exc:
+        raise InputError(f"--faults: {exc}") from None
+
+
+def parse_fault_list(text: str, seconds: float) -> tuple[FaultChoice, ...]:
+    items = [t.strip() for t in str(text).split(",")]
+    if not any(items):
+        raise InputError("--faults: give at least one fault name, e.g. none,camera_freeze")
+    if "" in items:
+        raise InputError(f"--faults: empty entry in {text!r}")
+    choices = tuple(parse_fault_choice(t, seconds) for t in items)
+    specs = [c.spec for c in choices]
+    repeated = sorted({s for s in specs if specs.count(s) > 1})
+    if repeated:
+        raise InputError(f"--faults: {', '.join(repeated)} given more than once")
+    return choices
+
+
+def whole(option: str, value, minimum: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
+        raise InputError(f"{option} must be a whole number >= {minimum}, got {value!r}")
+    return value
+
+
+@dataclass(frozen=True)
+class SweepConfig:
+    episodes: int
+    faults: tuple[FaultChoice, ...]
+    seed: int = 0
+    seconds: float = 20.0
+    jobs: int = 1
+    backend: str = "loky"
+    address: str | None = None
+    physics_hz: float = PHYSICS_HZ
+    pipeline_hz: float = PIPELINE_HZ
+
+    @property
+    def settings(self) -> dict:
+        """What rows of one sweep folder must share (written to DIR/sweep.json)."""
+        return {"seed": self.seed, "seconds": self.seconds, "physics_hz": self.physics_hz,
+                "pipeline_hz": self.pipeline_hz, "video": False}
+
+
+def min_seconds() -> float:
+    """The shortest episode that always holds an interaction (the planner's lead-in + last start)."""
+    from demo.dataset.episode_config import EpisodeConfig
+
+    c = EpisodeConfig()
+    return c.lead_in_s[1] + c.last_start_s + 0.5
+
+
+def build_config(episodes, faults: str, seed, seconds, jobs, backend: str = "loky",
+                 address: str | None = None) -> SweepConfig:
+    whole("--episodes", episodes, 1)
+    whole("--seed", seed, 0)
+    whole("--jobs", jobs, 1)
+    if not isinstance(seconds, (int, float)) or not math.isfinite(seconds) or seconds < min_seconds():
+        raise InputError(f"--seconds must be a number >= {min_seconds():g} (an episode long enough for one "
+                         f"interaction), got {seconds!r}")
+    if backend not in BACKENDS:
+        raise InputError(f"--backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
+    if address is not None and backend != "ray":
+        raise InputError("--address needs --backend ray")
+    if backend == "ray":
+        try:
+            import ray  # noqa: F401
+        except ImportError:
+            raise InputError("--backend ray: ray is not installed; pip install -e '.[cluster]'") from None
+    return SweepConfig(int(episodes), parse_fault_list(faults, float(seconds)), int(seed), float(seconds),
+                       int(jobs), backend, address)
+
+
+def check_out_dir(out: Path) -> Path:
+    """The output folder exists (made if need be) and takes files; else one clear error."""
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise InputError(f"--out {out}: exists and is not a folder")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        probe = out / f".sweep-write-test-{os.getpid()}"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as exc:
+        raise InputError(f"--out {out}: cannot write there ({exc.strerror or exc})") from None
+    return out

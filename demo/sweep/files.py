@@ -1,0 +1,162 @@
+"""The sweep folder: ``sweep.csv`` (one row per episode x fault x case), ``sweep_details.jsonl``
+(one record per row: event latencies, intentional time, peak force by region, the fault's
+window), ``sweep.json`` (the settings every row of the folder shares), ``summary.json`` and
+``report.png``.
+
+Rows are appended and flushed as each pair finishes, so an interrupted sweep keeps every
+finished pair; :func:`read_rows` gives what is done, keyed by (episode, seed, fault, case).
+A details record is written before its row, so every row has one (the last record of a key wins).
+"""
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+from pathlib import Path
+from typing import Iterable
+
+from pipeline.errors import InputError
+
+CSV_NAME, DETAILS_NAME, SETTINGS_NAME = "sweep.csv", "sweep_details.jsonl", "sweep.json"
+SUMMARY_NAME, REPORT_NAME, ERRORS_NAME = "summary.json", "report.png", "sweep_errors.log"
+HEADER = ("episode", "seed", "fault", "case", "build", "unsafe_follow_s", "unsafe_follow_pushed_s", "false_stop_s",
+          "tool_workpiece_contact", "unsafe_follow_pushed_excess_s", "stiffen_latency_s", "regain_latency_s",
+          "ee_travel_unintentional_m", "peak_force_n", "peak_force_region", "peak_force_ratio_iso",
+          "invalid_fraction", "errors")
+INT_COLUMNS = frozenset(("episode", "seed", "tool_workpiece_contact", "errors"))
+TEXT_COLUMNS = frozenset(("fault", "case", "build", "peak_force_region"))
+DECIMALS = 6
+
+Key = tuple  # (episode, seed, fault, case)
+
+
+def row_key(row: dict) -> Key:
+    return (int(row["episode"]), int(row["seed"]), str(row["fault"]), str(row["case"]))
+
+
+def format_value(name: str, value) -> str:
+    if name in TEXT_COLUMNS:
+        return "" if value is None else str(value)
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return ""
+    if name in INT_COLUMNS:
+        return str(int(value))
+    return repr(round(float(value), DECIMALS) + 0.0)
+
+
+def parse_value(name: str, text: str, where: str):
+    if name in TEXT_COLUMNS:
+        return text
+    if text == "":
+        return None
+    try:
+        return int(text) if name in INT_COLUMNS else float(text)
+    except ValueError:
+        raise InputError(f"{where}, column {name!r}: not a number: {text!r}") from None
+
+
+def format_row(row: dict) -> list[str]:
+    return [format_value(name, row.get(name)) for name in HEADER]
+
+
+def read_rows(path: Path) -> dict[Key, dict]:
+    """The rows of ``sweep.csv`` (none if it is not there); a different header is an error."""
+    if not path.is_file() or path.stat().st_size == 0:
+        return {}
+    rows: dict[Key, dict] = {}
+    with path.open(newline="", encoding="utf-8") as f:
+        reader = csv.reader(f)
+        header = next(reader, None)
+        if tuple(header or ()) != HEADER:
+            raise InputError(f"--out: {path} is not a sweep file of this version (its header differs); "
+                             "choose another --out")
+        for n, fields in enumerate(reader, start=2):
+            if len(fields) != len(HEADER):  # a line cut short by a crash: that pair runs again
+                continue
+            where = f"{path}, line {n}"
+            row = {name: parse_value(name, text, where) for name, text in zip(HEADER, fields)}
+            rows[row_key(row)] = row
+    return rows
+
+
+def read_details(path: Path) -> dict[Key, dict]:
+    if not path.is_file():
+        return {}
+    details: dict[Key, dict] = {}
+    with path.open(encoding="utf-8") as f:
+        for line in f:
+            try:
+                record = json.loads(line)
+            except json.JSONDecodeError:  # a line cut short by a crash
+                continue
+            details[row_key(record)] = record
+    return details
+
+
+class SweepWriter:
+    """Appends finished rows (and their details) to the folder's files, flushing each pair."""
+
+    def __init__(self, out: Path):
+        self.csv_path, self.details_path = out / CSV_NAME, out / DETAILS_NAME
+        new = not self.csv_path.is_file() or self.csv_path.stat().st_size == 0
+        self._csv_file = self.csv_path.open("a", newline="", encoding="utf-8")
+        _end_cut_line(self.csv_path, self._csv_file)
+        self._csv = csv.writer(self._csv_file)
+        if new:
+            self._csv.writerow(HEADER)
+        self._details = self.details_path.open("a", encoding="utf-8")
+        _end_cut_line(self.details_path, self._details)
+
+    def write(self, rows: Iterable[dict], details: Iterable[dict]) -> None:
+        for record in details:
+            self._details.write(json.dumps(record, sort_keys=True, allow_nan=False) + "\n")
+        self._details.flush()
+        for row in rows:
+            self._csv.writerow(format_row(row))
+        self._csv_file.flush()
+        os.fsync(self._csv_file.fileno())
+
+    def close(self) -> None:
+        self._csv_file.close()
+        self._details.close()
+
+    def __enter__(self) -> SweepWriter:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def _end_cut_line(path: Path, handle) -> None:
+    """A file cut in the middle of a line (a crash) gets its line ended, so the next starts clean."""
+    if path.stat().st_size == 0:
+        return
+    with path.open("rb") as f:
+        f.seek(-1, os.SEEK_END)
+        last = f.read(1)
+    if last not in (b"\n", b"\r"):
+        handle.write("\n")
+        handle.flush()
+
+
+def check_settings(out: Path, settings: dict) -> None:
+    """A folder holds one sweep's settings (seed, seconds, rates): others would mix rows."""
+    path = out / SETTINGS_NAME
+    if path.is_file():
+        try:
+            previous = json.loads(path.read_text())
+        except json.JSONDecodeError:
+            raise InputError(f"--out: {path} is not valid JSON; remove it or choose another --out") from None
+        differs = {k: (previous.get(k), v) for k, v in settings.items() if previous.get(k) != v}
+        if differs:
+            what = ", ".join(f"{k} {old!r} (now {new!r})" for k, (old, new) in differs.items())
+            raise InputError(f"--out {out} holds a sweep with other settings: {what}; choose another --out")
+    elif (out / CSV_NAME).is_file() and (out / CSV_NAME).stat().st_size > 0:
+        raise InputError(f"--out: {out / CSV_NAME} has no {SETTINGS_NAME} beside it; choose another --out")
+
+
+def write_settings(out: Path, settings: dict) -> None:
+    path = out / SETTINGS_NAME
+    if not path.is_file():
+        path.write_text(json.dumps(settings, indent=2) + "\n")

@@ -1,0 +1,99 @@
+"""``report.png``: per fault, Case 1 beside Case 2 (means with 95 % intervals): unsafe-follow time
+(all of it, and the pushed part beyond the designed delay), false stops, the tool-workpiece
+contact rate; and the distribution of the stiffen latency per fault and case."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from demo.safety import CASES
+from demo.sweep.summary import Pair
+
+COLOURS = {"case1": "#2b8a3e", "case2": "#c92a2a"}
+
+
+def _bars(ax, summary: dict, faults: Sequence[str], metric: str, key: str, title: str, unit: str) -> None:
+    x = np.arange(len(faults))
+    width = 0.38
+    for k, case in enumerate(CASES):
+        stem = case.file_stem
+        values, low, high = [], [], []
+        for fault in faults:
+            stat = summary["faults"][fault][stem][metric]
+            v = stat.get(key)
+            v = 0.0 if v is None else v
+            lo, hi = stat.get("ci95") or (v, v)
+            values.append(v)
+            low.append(max(0.0, v - max(lo, 0.0)))  # every figure here is >= 0
+            high.append(max(0.0, hi - v))
+        ax.bar(x + (k - 0.5) * width, values, width, yerr=[low, high], capsize=3, color=COLOURS[stem],
+               label=case.label)
+    ax.set_xticks(x, faults, rotation=20, ha="right")
+    ax.set_title(title)
+    ax.set_ylabel(unit)
+    ax.grid(axis="y", alpha=0.3)
+
+
+def _latencies(ax, pairs: Sequence[Pair], faults: Sequence[str]) -> None:
+    data, positions, colours, labels = [], [], [], []
+    missed_text = []
+    for i, fault in enumerate(faults):
+        for k, case in enumerate(CASES):
+            stem = case.file_stem
+            events = [e[1] for p in pairs if p.fault == fault for e in p.details[stem].get("stiffen", [])]
+            found = [v for v in events if v is not None]
+            data.append(found)
+            positions.append(i + (k - 0.5) * 0.38)
+            colours.append(COLOURS[stem])
+            missed_text.append((positions[-1], len(events) - len(found), len(events)))
+        labels.append(fault)
+    shown = [k for k, d in enumerate(data) if len(d)]
+    if shown:
+        boxes = ax.boxplot([data[k] for k in shown], positions=[positions[k] for k in shown], widths=0.3,
+                           patch_artist=True, showfliers=False, whis=(5, 95))
+        for box, k in zip(boxes["boxes"], shown):
+            box.set_facecolor(colours[k])
+            box.set_alpha(0.45)
+    for d, pos, colour in zip(data, positions, colours):
+        ax.plot(np.full(len(d), pos), d, ".", color=colour, alpha=0.7, markersize=4)
+    ax.set_ylim(bottom=0.0, top=max([1.2] + [max(d) * 1.15 for d in data if len(d)]))
+    top = ax.get_ylim()[1]
+    for pos, missed, n in missed_text:
+        ax.text(pos, top, f"{missed}/{n}\nmissed", ha="center", va="top", fontsize=7)
+    ax.axhline(0.7, color="k", ls="--", lw=0.8, label="goal: median 0.7 s")
+    ax.axhline(1.0, color="k", ls=":", lw=0.8, label="goal: p95 1.0 s")
+    ax.set_xticks(np.arange(len(faults)), labels, rotation=20, ha="right")
+    ax.set_title("stiffen latency (box: quartiles, whiskers p5-p95)")
+    ax.set_ylabel("s")
+    ax.legend(fontsize=7, loc="center right")
+    ax.grid(axis="y", alpha=0.3)
+
+
+def write_report(path: Path, summary: dict, pairs: Sequence[Pair], faults: Sequence[str]) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 3, figsize=(15, 8.5))
+    _bars(axes[0, 0], summary, faults, "unsafe_follow_s", "mean", "unsafe follow (compliant, unintentional)",
+          "s per episode")
+    _bars(axes[0, 1], summary, faults, "unsafe_follow_pushed_excess_s", "mean",
+          "pushed unsafe follow beyond the 1 s designed delay", "s per episode")
+    _bars(axes[0, 2], summary, faults, "false_stop_s", "mean", "false stops (stiff, intentional)", "s per episode")
+    _bars(axes[1, 0], summary, faults, "tool_workpiece_contact", "rate", "tool-workpiece contact", "share of episodes")
+    axes[1, 0].set_ylim(0, 1.05)
+    _latencies(axes[1, 1], pairs, faults)
+    _bars(axes[1, 2], summary, faults, "peak_force_ratio_iso", "mean",
+          "peak contact force / ISO/TS 15066 transient limit", "ratio")
+    axes[0, 0].legend(fontsize=8)
+    s = summary["settings"]
+    n = {f: summary["faults"][f]["n"] for f in faults}
+    fig.suptitle(f"phri-demo sweep: {', '.join(f'{f} (n={k})' for f, k in n.items())}; {s['seconds']:g} s episodes, "
+                 f"physics {s['physics_hz']:g} Hz, pipeline {s['pipeline_hz']:g} Hz, seed {s['seed']}")
+    fig.tight_layout(rect=(0, 0, 1, 0.96))
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path

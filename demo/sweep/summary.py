@@ -1,0 +1,199 @@
+"""``summary.json``: per fault and case, means with 95 % confidence intervals, the latency
+distributions, and the goals the sweep measures (reported, never tuned for).
+
+Only complete pairs count (both cases of an episode under a fault). Means carry a Student-t
+interval (none below two episodes); rates a Wilson score interval. A latency event the arm never
+answered within its period (missed) counts as infinitely late in the quantiles, so a p95 of
+``null`` says more than 5 % were missed; ``detected_median_s`` is the median of the answered ones.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Iterable, Sequence
+
+import numpy as np
+
+from demo.safety import CASE_STEMS
+
+MEAN_COLUMNS = ("unsafe_follow_s", "unsafe_follow_pushed_s", "unsafe_follow_pushed_excess_s", "false_stop_s",
+                "stiffen_latency_s", "regain_latency_s", "ee_travel_unintentional_m", "peak_force_n",
+                "peak_force_ratio_iso", "invalid_fraction", "errors")
+SUM_COLUMNS = ("unsafe_follow_s", "unsafe_follow_pushed_s", "unsafe_follow_pushed_excess_s", "false_stop_s")
+GOALS = {
+    "excess_ratio_max": 0.05, "stiffen_median_max_s": 0.7, "stiffen_p95_max_s": 1.0, "regain_median_max_s": 1.0,
+    "false_stop_fraction_max": 0.15, "throughput_min_pairs_per_min": 15.0,
+}
+
+
+@dataclass
+class Pair:
+    episode: int
+    fault: str
+    rows: dict[str, dict]      # case stem -> CSV row
+    details: dict[str, dict]   # case stem -> details record ({} if missing)
+
+
+def pairs_from(rows: dict, details: dict, keys: Iterable[tuple]) -> list[Pair]:
+    """Complete pairs among ``keys`` ((episode, seed, fault) of the sweep asked for)."""
+    out = []
+    for episode, seed, fault in keys:
+        got = {c: rows.get((episode, seed, fault, c)) for c in CASE_STEMS}
+        if all(got.values()):
+            out.append(Pair(episode, fault, got, {c: details.get((episode, seed, fault, c), {}) for c in CASE_STEMS}))
+    return out
+
+
+def mean_ci(values: Sequence) -> dict:
+    x = np.array([v for v in values if v is not None and math.isfinite(v)], dtype=float)
+    if x.size == 0:
+        return {"mean": None, "ci95": None, "n": 0}
+    mean = float(x.mean())
+    if x.size < 2:
+        return {"mean": mean, "ci95": None, "n": 1}
+    from scipy.stats import t as student_t
+
+    half = float(student_t.ppf(0.975, x.size - 1) * x.std(ddof=1) / math.sqrt(x.size))
+    return {"mean": mean, "ci95": [mean - half, mean + half], "n": int(x.size)}
+
+
+def rate_ci(flags: Sequence[bool]) -> dict:
+    n = len(flags)
+    if n == 0:
+        return {"rate": None, "ci95": None, "n": 0}
+    k, z = sum(bool(f) for f in flags), 1.959963984540054
+    p = k / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return {"rate": p, "ci95": [max(0.0, centre - half), min(1.0, centre + half)], "n": n}
+
+
+def latency_stats(latencies: Sequence) -> dict:
+    """``latencies``: one per event, None where missed."""
+    n = len(latencies)
+    found = sorted(float(v) for v in latencies if v is not None)
+    if n == 0:
+        return {"events": 0, "missed": 0, "median_s": None, "p95_s": None, "detected_median_s": None}
+    padded = np.array(found + [math.inf] * (n - len(found)))
+    median, p95 = (float(np.quantile(padded, q, method="inverted_cdf")) for q in (0.5, 0.95))
+    return {"events": n, "missed": n - len(found), "median_s": median if math.isfinite(median) else None,
+            "p95_s": p95 if math.isfinite(p95) else None,
+            "detected_median_s": float(np.median(found)) if found else None,
+            "_median": median, "_p95": p95}
+
+
+def _bump_peak(pair: Pair, case: str) -> float:
+    """The largest contact force during the script's bumps (the whole case's if not recorded)."""
+    value = pair.details[case].get("bump_peak_force_n")
+    return float(value if value is not None else pair.rows[case]["peak_force_n"] or 0.0)
+
+
+def _events(pairs: Sequence[Pair], case: str, which: str, kind: str | None = None) -> list:
+    return [e[1] for p in pairs for e in p.details[case].get(which, []) if kind is None or e[2] == kind]
+
+
+def case_block(pairs: Sequence[Pair], case: str) -> dict:
+    rows = [p.rows[case] for p in pairs]
+    block = {name: mean_ci([r[name] for r in rows]) for name in MEAN_COLUMNS}
+    for name in SUM_COLUMNS:
+        block[name]["total"] = float(sum(r[name] or 0.0 for r in rows))
+    block["tool_workpiece_contact"] = rate_ci([bool(r["tool_workpiece_contact"]) for r in rows])
+    block["stiffen_latency_events"] = _public(latency_stats(_events(pairs, case, "stiffen")))
+    block["regain_latency_events"] = _public(latency_stats(_events(pairs, case, "regain")))
+    block["regain_latency_attention_events"] = _public(latency_stats(_events(pairs, case, "regain", "attention")))
+    intentional = sum(p.details[case].get("intentional_s", 0.0) for p in pairs)
+    block["intentional_s_total"] = intentional
+    block["false_stop_fraction"] = (block["false_stop_s"]["total"] / intentional) if intentional > 0 else None
+    block["errors_total"] = int(sum(r["errors"] or 0 for r in rows))
+    block["bump_peak_force_n"] = mean_ci([_bump_peak(p, case) for p in pairs
+                                          if "bump" in p.details[case].get("kinds", [])])
+    block["script_warnings_total"] = int(sum(p.details[case].get("script_warnings", 0) for p in pairs))
+    block["watchdog_trips_total"] = int(sum(p.details[case].get("watchdog_trips", 0) for p in pairs))
+    return block
+
+
+def _public(stats: dict) -> dict:
+    return {k: v for k, v in stats.items() if not k.startswith("_")}
+
+
+def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Sequence[Pair] | None = None) -> dict:
+    """Each goal: its value, its threshold and whether it is met (None: nothing to judge)."""
+    g = GOALS
+    c1 = sum(p.rows["case1"]["unsafe_follow_pushed_excess_s"] or 0.0 for p in pairs)
+    c2 = sum(p.rows["case2"]["unsafe_follow_pushed_excess_s"] or 0.0 for p in pairs)
+    ratio = c1 / c2 if c2 > 0 else None
+    only_c1 = [p.episode for p in pairs
+               if p.rows["case1"]["tool_workpiece_contact"] and not p.rows["case2"]["tool_workpiece_contact"]]
+    stiffen = latency_stats(_events(pairs, "case1", "stiffen"))
+    regain = latency_stats(_events(pairs, "case1", "regain"))
+    crashed = [(p.episode, c) for p in pairs for c in CASE_STEMS if (p.rows[c]["errors"] or 0) > 0]
+    bumps = [p for p in pairs if "bump" in p.details["case1"].get("kinds", [])]
+    bump_force = {(p.episode, c): _bump_peak(p, c) for p in bumps for c in CASE_STEMS}
+    higher = [(p.episode, bump_force[p.episode, "case1"] - bump_force[p.episode, "case2"]) for p in bumps
+              if bump_force[p.episode, "case1"] > bump_force[p.episode, "case2"]]
+    out = {
+        "pushed_excess_case1_over_case2": {"value": ratio, "case1_s": c1, "case2_s": c2, "max": g["excess_ratio_max"],
+                                           "met": None if ratio is None else ratio <= g["excess_ratio_max"]},
+        "workpiece_hit_case1_not_case2": {"value": len(only_c1), "episodes": only_c1, "max": 0,
+                                          "met": None if not pairs else not only_c1},
+        "stiffen_latency_case1": {"median_s": _public(stiffen)["median_s"], "p95_s": _public(stiffen)["p95_s"],
+                                  "events": stiffen["events"], "missed": stiffen["missed"],
+                                  "median_max_s": g["stiffen_median_max_s"], "p95_max_s": g["stiffen_p95_max_s"],
+                                  "met": None if not stiffen["events"] else
+                                  stiffen["_median"] <= g["stiffen_median_max_s"] and stiffen["_p95"] <= g["stiffen_p95_max_s"]},
+        "regain_latency_case1": {"median_s": _public(regain)["median_s"], "events": regain["events"],
+                                 "missed": regain["missed"], "median_max_s": g["regain_median_max_s"],
+                                 "met": None if not regain["events"] else regain["_median"] <= g["regain_median_max_s"]},
+        "crashed_episodes": {"value": len(crashed), "rows": crashed, "max": 0, "met": None if not pairs else not crashed},
+        "bump_peak_force_case1_above_case2": {"value": len(higher), "bump_episodes": len(bumps),
+                                              "largest_excess_n": max((d for _, d in higher), default=None),
+                                              "episodes": [e for e, _ in higher], "max": 0,
+                                              "met": None if not bumps else not higher},
+    }
+    if nominal is not None:
+        false_stop = sum(p.rows["case1"]["false_stop_s"] or 0.0 for p in nominal)
+        intentional = sum(p.details["case1"].get("intentional_s", 0.0) for p in nominal)
+        fraction = false_stop / intentional if intentional > 0 else None
+        out["false_stop_fraction_case1_no_fault"] = {
+            "value": fraction, "max": g["false_stop_fraction_max"],
+            "met": None if fraction is None else fraction <= g["false_stop_fraction_max"]}
+    if throughput is not None:
+        out["throughput_pairs_per_min"] = {"value": throughput, "min": g["throughput_min_pairs_per_min"],
+                                           "met": throughput >= g["throughput_min_pairs_per_min"]}
+    return out
+
+
+def build_summary(pairs: Sequence[Pair], faults: Sequence[str], settings: dict, throughput: float | None,
+                  run: dict) -> dict:
+    by_fault = {}
+    for fault in faults:
+        mine = [p for p in pairs if p.fault == fault]
+        block = {"n": len(mine)}
+        block.update({case: case_block(mine, case) for case in CASE_STEMS})
+        block["goals"] = goals(mine, nominal=mine if fault == "none" else None)
+        by_fault[fault] = block
+    nominal = [p for p in pairs if p.fault == "none"] if "none" in faults else None
+    cpu = [sum(p.details[c].get("cpu_s", math.nan) for c in CASE_STEMS) for p in pairs]
+    cpu_pair = mean_ci(cpu)["mean"]
+    run = {**run, "cpu_s_per_pair_mean": cpu_pair,
+           # what the jobs would give with their cores to themselves (others' load on a shared machine)
+           "throughput_cpu_bound_pairs_per_min": 60.0 * run["jobs"] / cpu_pair if cpu_pair and "jobs" in run else None}
+    return {"settings": settings, "faults": by_fault, "goals": goals(pairs, throughput, nominal),
+            "throughput_pairs_per_min": throughput, "run": run}
+
+
+def goal_lines(summary: dict) -> list[str]:
+    """One line per goal, for the end of the run."""
+    lines = []
+    for name, goal in summary["goals"].items():
+        met = {True: "met", False: "NOT met", None: "n/a"}[goal["met"]]
+        shown = {k: v for k, v in goal.items() if k not in ("met", "episodes", "rows")}
+        text = ", ".join(f"{k} {_short(v)}" for k, v in shown.items())
+        lines.append(f"  {name}: {met} ({text})")
+    return lines
+
+
+def _short(v) -> str:
+    if isinstance(v, float):
+        return f"{v:.3g}"
+    return "none" if v is None else str(v)

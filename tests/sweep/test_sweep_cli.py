@@ -1,0 +1,154 @@
+"""`phri-demo sweep` end to end on tiny sweeps (2 episodes of 6 s): the CSV's exact header, the
+summary and report, resuming, the same rows for any --jobs or backend, and bad input."""
+from __future__ import annotations
+
+import csv
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from demo.cli import main
+from demo.sweep.files import HEADER
+
+REPO = Path(__file__).resolve().parents[2]
+ARGS = ["sweep", "--episodes", "2", "--seconds", "6", "--seed", "4", "--no-progress"]
+EXPECTED_HEADER = ("episode,seed,fault,case,build,unsafe_follow_s,unsafe_follow_pushed_s,false_stop_s,"
+                   "tool_workpiece_contact,unsafe_follow_pushed_excess_s,stiffen_latency_s,regain_latency_s,"
+                   "ee_travel_unintentional_m,peak_force_n,peak_force_region,peak_force_ratio_iso,"
+                   "invalid_fraction,errors")
+
+
+def lines(path: Path) -> list[str]:
+    return path.read_text().splitlines()
+
+
+def body(path: Path, fault: str | None = None) -> set[str]:
+    return {line for line in lines(path)[1:] if fault is None or line.split(",")[2] == fault}
+
+
+@pytest.fixture(scope="module")
+def two_jobs(tmp_path_factory):
+    out = tmp_path_factory.mktemp("sweep") / "two"
+    assert main(ARGS + ["--faults", "none,camera_freeze", "--jobs", "2", "--out", str(out)]) == 0
+    return out
+
+
+def test_writes_the_csv_with_exactly_the_header_and_one_row_per_episode_fault_case(two_jobs):
+    rows = lines(two_jobs / "sweep.csv")
+    assert rows[0] == EXPECTED_HEADER == ",".join(HEADER)
+    records = list(csv.DictReader(rows))
+    assert sorted((r["episode"], r["fault"], r["case"]) for r in records) == sorted(
+        (e, f, c) for e in "01" for f in ("none", "camera_freeze") for c in ("case1", "case2"))
+    for r in records:
+        assert r["errors"] == "0" and r["tool_workpiece_contact"] in "01"
+        assert 0.0 <= float(r["invalid_fraction"]) <= 1.0 and float(r["unsafe_follow_s"]) >= 0.0
+    # both cases of a pair ran the same person
+    by_pair = {}
+    for r in records:
+        by_pair.setdefault((r["episode"], r["fault"]), set()).add((r["seed"], r["build"]))
+    assert all(len(v) == 1 for v in by_pair.values())
+
+
+def test_summary_and_report(two_jobs):
+    summary = json.loads((two_jobs / "summary.json").read_text())
+    assert set(summary["faults"]) == {"none", "camera_freeze"}
+    block = summary["faults"]["camera_freeze"]
+    assert block["n"] == 2 and set(block) >= {"case1", "case2", "n"}
+    assert set(block["case1"]["unsafe_follow_s"]) >= {"mean", "ci95"}
+    assert summary["throughput_pairs_per_min"] > 0
+    assert summary["settings"]["physics_hz"] == 250.0 and summary["settings"]["pipeline_hz"] == 4.0
+    assert (two_jobs / "report.png").stat().st_size > 10_000
+    details = [json.loads(line) for line in lines(two_jobs / "sweep_details.jsonl")]
+    windows = {d["window"] and tuple(d["window"]) for d in details if d["fault"] == "camera_freeze"}
+    assert None not in windows and len(windows) == 2  # one drawn window per episode
+
+
+def test_resumes_runs_nothing_again_and_reruns_deleted_or_cut_rows(two_jobs, capsys):
+    csv_path = two_jobs / "sweep.csv"
+    before = lines(csv_path)
+    assert main(ARGS + ["--faults", "none,camera_freeze", "--jobs", "2", "--out", str(two_jobs)]) == 0
+    assert lines(csv_path) == before
+    assert "0 pairs in" in capsys.readouterr().out
+    # a deleted row, and the last row cut in half as by a crash
+    deleted = next(line for line in before[1:] if line.split(",")[2:4] == ["camera_freeze", "case2"])
+    kept = [line for line in before if line != deleted]
+    csv_path.write_text("\n".join(kept[:-1]) + "\n" + kept[-1][:20])
+    assert main(ARGS + ["--faults", "none,camera_freeze", "--jobs", "1", "--out", str(two_jobs)]) == 0
+    after = lines(csv_path)
+    assert set(after[1:]) - {kept[-1][:20]} == set(before[1:])
+    assert len([line for line in after[1:] if line.count(",") == len(HEADER) - 1]) == len(before) - 1
+
+
+def test_same_rows_with_one_job(two_jobs, tmp_path):
+    assert main(ARGS + ["--faults", "none", "--jobs", "1", "--out", str(tmp_path)]) == 0
+    assert body(tmp_path / "sweep.csv") == body(two_jobs / "sweep.csv", "none")
+
+
+def test_ray_backend_gives_the_local_rows(two_jobs, tmp_path):
+    pytest.importorskip("ray")
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(REPO), os.environ.get("PYTHONPATH", "")])}
+    result = subprocess.run([sys.executable, "-m", "demo.cli", *ARGS, "--faults", "camera_freeze", "--jobs", "2",
+                             "--backend", "ray", "--out", str(tmp_path)], cwd=REPO, env=env, capture_output=True,
+                            text=True, timeout=300)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert body(tmp_path / "sweep.csv") == body(two_jobs / "sweep.csv", "camera_freeze")
+
+
+@pytest.mark.parametrize("extra, option", [
+    (["--faults", "none,camera_frieze"], "--faults"),
+    (["--faults", "camera_delay:fast"], "--faults"),
+    (["--faults", "camera_freeze@5-3"], "--faults"),
+    (["--faults", "camera_freeze@7-9"], "--seconds"),
+    (["--faults", "pad_stuck_on:no_such_pad"], "--faults"),
+    (["--faults", "none", "--episodes", "0"], "--episodes"),
+    (["--faults", "none", "--jobs", "0"], "--jobs"),
+    (["--faults", "none", "--seconds", "2"], "--seconds"),
+    (["--faults", "none", "--address", "auto"], "--address"),
+])
+def test_bad_input_is_one_line_naming_the_option_and_exit_2(extra, option, tmp_path, capsys):
+    assert main(ARGS + extra + ["--out", str(tmp_path / "out")]) == 2  # a later --episodes wins
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and option in err, err
+    assert not (tmp_path / "out" / "sweep.csv").exists()
+
+
+def test_unwritable_out_is_refused_before_any_work(tmp_path, capsys):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    assert main(ARGS + ["--faults", "none", "--out", str(blocker / "sub")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "--out" in err, err
+
+
+def test_a_folder_with_other_settings_is_refused(two_jobs, capsys):
+    assert main(["sweep", "--episodes", "2", "--seconds", "7", "--seed", "4", "--faults", "none",
+                 "--no-progress", "--out", str(two_jobs)]) == 2
+    assert "seconds" in capsys.readouterr().err
+
+
+def test_a_pair_that_crashes_is_logged_not_written_and_fails_the_run(tmp_path, monkeypatch, capsys):
+    import demo.sweep.worker as worker
+
+    def broken(task):
+        raise RuntimeError("simulated bug")
+
+    monkeypatch.setattr(worker, "run_pair", broken)
+    assert main(ARGS + ["--episodes", "1", "--faults", "none", "--jobs", "1", "--out", str(tmp_path)]) == 1
+    assert lines(tmp_path / "sweep.csv") == [EXPECTED_HEADER]
+    assert "simulated bug" in (tmp_path / "sweep_errors.log").read_text()
+    assert "1 pairs crashed" in capsys.readouterr().out
+
+
+def test_help_names_every_fault_and_the_rates():
+    from demo.cli import build_parser
+    from demo.sensors.faults import FAULTS
+    from demo.sweep.config import PHYSICS_HZ, PIPELINE_HZ
+
+    text = " ".join(build_parser()._subparsers._group_actions[0].choices["sweep"].format_help().split())
+    listed = text.split("Names: ")[1].split(" --seed")[0].replace(",", " ").split()
+    assert listed == list(FAULTS)
+    assert f"physics {PHYSICS_HZ:g} Hz, pipeline {PIPELINE_HZ:g} Hz" in text
