@@ -33,7 +33,9 @@ def measure(backend: str, episodes: int, seconds: float, jobs: int, faults: str,
         outcome = run_sweep(config, Path(folder), progress=False)
         rows = sorted((Path(folder) / "sweep.csv").read_text().splitlines()[1:])
     return {"backend": backend, "pairs": outcome.pairs_run, "wall_s": outcome.wall_s,
-            "pairs_per_min": outcome.summary["throughput_pairs_per_min"], "rows": rows}
+            "pairs_per_min": outcome.summary["throughput_pairs_per_min"],
+            "cpu_s_per_pair": outcome.summary["run"]["cpu_s_per_pair_mean"],
+            "cpu_bound_pairs_per_min": outcome.summary["run"]["throughput_cpu_bound_pairs_per_min"], "rows": rows}
 
 
 def main(argv=None) -> int:
@@ -60,7 +62,9 @@ def main(argv=None) -> int:
           f"{os.cpu_count()} cores ({platform.processor() or platform.machine()}); physics 250 Hz, pipeline 4 Hz, "
           "no video")
     for r in results:
-        print(f"  {r['backend']:>5}: {r['pairs']} pairs in {r['wall_s']:.1f} s = {r['pairs_per_min']:.1f} pairs/min")
+        print(f"  {r['backend']:>5}: {r['pairs']} pairs in {r['wall_s']:.1f} s = {r['pairs_per_min']:.1f} pairs/min "
+              f"({r['cpu_s_per_pair']:.1f} CPU s per pair: {r['cpu_bound_pairs_per_min']:.1f} pairs/min with "
+              f"{args.jobs} free cores)")
     by = {r["backend"]: r for r in results}
     report = {"episodes": args.episodes, "seconds": args.seconds, "jobs": args.jobs, "faults": args.faults,
               "results": [{k: v for k, v in r.items() if k != "rows"} for r in results]}

@@ -32,7 +32,8 @@ def add_arguments(parser) -> None:
     parser.add_argument("--seed", type=int, default=0, help="sweep seed (default 0); episode i depends only on it and i")
     parser.add_argument("--seconds", type=float, default=20.0, help="length of each episode in s (default 20)")
     parser.add_argument("--jobs", type=int, default=1,
-                        help="pairs run in parallel: worker processes, or Ray CPUs of a local Ray (default 1)")
+                        help="pairs run in parallel: worker processes, or the CPUs of the local Ray started for the run "
+                             "(default 1; with --address the cluster's CPUs decide)")
     parser.add_argument("--backend", choices=("loky", "ray"), default="loky",
                         help="loky: local processes (default); ray: Ray tasks (pip install -e '.[cluster]')")
     parser.add_argument("--address", default=None,

@@ -36,10 +36,6 @@ class SweepEpisode:
     def kinds(self) -> tuple[str, ...]:
         return tuple(s.kind for s in self.plan.segments)
 
-    @property
-    def name(self) -> str:
-        return f"sweep-e{self.index:04d}"
-
 
 def _sequence(seed: int, *key: int) -> np.random.SeedSequence:
     return np.random.SeedSequence(entropy=[SWEEP_TAG, int(seed)], spawn_key=tuple(int(k) for k in key))

@@ -88,7 +88,7 @@ def write_report(path: Path, summary: dict, pairs: Sequence[Pair], faults: Seque
     _latencies(axes[1, 1], pairs, faults)
     _bars(axes[1, 2], summary, faults, "peak_force_ratio_iso", "mean",
           "peak contact force / ISO/TS 15066 transient limit", "ratio")
-    axes[0, 0].legend(fontsize=8)
+    axes[0, 0].legend(fontsize=8, loc="upper left")
     s = summary["settings"]
     n = {f: summary["faults"][f]["n"] for f in faults}
     fig.suptitle(f"phri-demo sweep: {', '.join(f'{f} (n={k})' for f, k in n.items())}; {s['seconds']:g} s episodes, "

@@ -102,7 +102,7 @@ def run_sweep(config: SweepConfig, out: Path, progress: bool = True) -> SweepOut
         except KeyboardInterrupt:
             interrupted = True
     wall = time.perf_counter() - start
-    throughput = figures.pairs / wall * 60.0 if figures.pairs and not interrupted else None
+    throughput = figures.pairs / wall * 60.0 if figures.pairs else None
     summary = write_outputs(config, out, episodes, throughput,
                             run={"pairs_run": figures.pairs, "pairs_already_done": skipped, "crashed_pairs": len(crashed),
                                  "wall_s": round(wall, 3), "backend": config.backend, "jobs": config.jobs,

@@ -14,7 +14,6 @@ the arm to stiffen or to give way again.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -123,7 +122,3 @@ def default_end_s(times: Sequence[float]) -> float:
 
 def overlap_s(a0: float, a1: float, b0: float, b1: float) -> float:
     return max(0.0, min(a1, b1) - max(a0, b0))
-
-
-def finite_or_none(x) -> float | None:
-    return None if x is None or not math.isfinite(x) else float(x)

@@ -152,3 +152,24 @@ def test_help_names_every_fault_and_the_rates():
     listed = text.split("Names: ")[1].split(" --seed")[0].replace(",", " ").split()
     assert listed == list(FAULTS)
     assert f"physics {PHYSICS_HZ:g} Hz, pipeline {PIPELINE_HZ:g} Hz" in text
+
+
+def test_ctrl_c_keeps_the_finished_pairs_and_the_same_command_goes_on(tmp_path, monkeypatch, capsys):
+    import demo.sweep.worker as worker
+
+    real, calls = worker.run_pair, []
+
+    def interrupted_at_the_second(task):
+        calls.append(task.episode)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        return real(task)
+
+    monkeypatch.setattr(worker, "run_pair", interrupted_at_the_second)
+    argv = ARGS + ["--faults", "none", "--jobs", "1", "--out", str(tmp_path)]
+    assert main(argv) == 130
+    assert len(lines(tmp_path / "sweep.csv")) == 1 + 2          # the first pair, both cases
+    assert "interrupted" in capsys.readouterr().out
+    monkeypatch.setattr(worker, "run_pair", real)
+    assert main(argv) == 0
+    assert len(lines(tmp_path / "sweep.csv")) == 1 + 4
