@@ -27,7 +27,9 @@ def lines(path: Path) -> list[str]:
 
 
 def body(path: Path, fault: str | None = None) -> set[str]:
-    return {line for line in lines(path)[1:] if fault is None or line.split(",")[2] == fault}
+    """The complete rows (a line cut short by a crash is left out), of one fault or all."""
+    rows = [line for line in lines(path)[1:] if line.count(",") == len(HEADER) - 1]
+    return {line for line in rows if fault is None or line.split(",")[2] == fault}
 
 
 @pytest.fixture(scope="module")
