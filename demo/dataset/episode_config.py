@@ -16,7 +16,7 @@ import numpy as np
 from demo.cell.camera import CameraConfig
 from demo.human.builds import BUILDS
 
-KINDS = ("guide", "distracted", "blind", "other_hand", "brush", "bump", "phantom")
+KINDS = ("guide", "distracted", "blind", "other_hand", "brush", "bump", "phantom", "press", "lean")
 
 Range = tuple[float, float]  # (low, high) of a uniform draw; __post_init__ checks low <= high
 
@@ -32,6 +32,8 @@ class EpisodeMix:
     brush: float = 1.0
     bump: float = 1.5
     phantom: float = 1.0
+    press: float = 1.5
+    lean: float = 1.0
 
     def probabilities(self) -> np.ndarray:
         weights = np.array([getattr(self, k) for k in KINDS], dtype=float)
@@ -171,6 +173,34 @@ class PhantomKind:
 
 
 @dataclass(frozen=True)
+class PressKind:
+    """``press``: an elbow, forearm or upper arm pressed against a link while the user watches
+    the task (leaning on the arm, working over it): a touch with no hand on it."""
+
+    distance_m: Range = (0.36, 0.5)  # from the link's pads, in ``bump_region_m``
+    spread_rad: float = 0.35  # the spot within this angle of straight in front of the link
+    task_watch_share: float = 0.85  # presses while watching the task (the rest: elsewhere)
+    start_s: float = 0.2  # the press starts this long after the eyes settle
+    press_s: Range = (2.0, 4.5)  # how long it lasts
+    push_m: Range = (0.02, 0.06)  # how deep the part presses in
+    force_n: Range = (10.0, 60.0)  # how hard: from resting to leaning
+    after_s: float = 0.4  # the next action starts this long after the press ends
+
+
+@dataclass(frozen=True)
+class LeanKind:
+    """``lean``: an elbow resting on a link for a while, lightly, the eyes on the task: the
+    paper's most common unintentional touch."""
+
+    distance_m: Range = (0.36, 0.48)
+    spread_rad: float = 0.3
+    task_watch_share: float = 0.9
+    rest_s: Range = (3.0, 6.0)
+    force_n: Range = (5.0, 25.0)
+    after_s: float = 0.4
+
+
+@dataclass(frozen=True)
 class EpisodeConfig:
     """How episodes are drawn (SI units).
 
@@ -218,6 +248,8 @@ class EpisodeConfig:
     brush: BrushKind = field(default_factory=BrushKind)
     bump: BumpKind = field(default_factory=BumpKind)
     phantom: PhantomKind = field(default_factory=PhantomKind)
+    press: PressKind = field(default_factory=PressKind)
+    lean: LeanKind = field(default_factory=LeanKind)
 
     def __post_init__(self) -> None:
         if not self.duration_s > 0:

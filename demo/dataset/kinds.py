@@ -16,6 +16,10 @@ from .timeline import Hold, Timeline
 # Links a body part can press into (their pads sit at chest height).
 BUMP_LINKS = ("right_wrist", "right_upper_forearm", "left_wrist", "left_upper_forearm")
 BUMP_PARTS = ("torso", "right_upper_arm", "left_upper_arm")
+# arm parts that press without a hand, and how the person turns to press with them (rad from
+# facing the link: side-on for an elbow or upper arm, facing it for a forearm across the chest)
+PRESS_TURN = {"right_elbow": math.pi / 2, "left_elbow": -math.pi / 2, "right_forearm": 0.0,
+              "left_forearm": 0.0, "right_upper_arm": math.pi / 2, "left_upper_arm": -math.pi / 2}
 
 
 def guide(tl: Timeline) -> None:
@@ -148,6 +152,44 @@ def phantom(tl: Timeline) -> None:
     tl.segments.append(Segment(start, tl.t, "phantom", f"{pad} touched by nobody near, watching {watch}"))
 
 
+def _near_arm_link(tl: Timeline) -> str:
+    near_left = tl.xy[1] > tl.c.bump.left_arm_above_y_m
+    return str(tl.rng.choice([n for n in BUMP_LINKS if n.startswith("left_") == near_left]))
+
+
+def press(tl: Timeline) -> None:
+    """An elbow, forearm or upper arm pressed against a link while the user mostly watches the
+    task: touched, attending, no hand on it. Unintentional."""
+    c = tl.c.press
+    link = _near_arm_link(tl)
+    part = str(tl.rng.choice(sorted(PRESS_TURN)))
+    pad = tl.points.pads_m[link]
+    tl.go_near(pad[:2], tl.u(c.distance_m), turn_rad=PRESS_TURN[part], region=tl.c.bump_region_m,
+               spread_rad=c.spread_rad)
+    start = tl.t
+    watch = tl.look_somewhere(c.task_watch_share)
+    duration = tl.u(c.press_s)
+    tl.call(tl.t + c.start_s, "bump", part, link, duration=round(duration, 3),
+            push_m=round(tl.u(c.push_m), 3), force_n=round(tl.u(c.force_n), 1))
+    tl.t += c.start_s + duration + c.after_s
+    tl.segments.append(Segment(start, tl.t, "press", f"{part} against {link}, watching {watch}"))
+
+
+def lean(tl: Timeline) -> None:
+    """An elbow resting on a link, lightly and long, the eyes on the task. Unintentional."""
+    c = tl.c.lean
+    link = _near_arm_link(tl)
+    hand = str(tl.rng.choice(["right", "left"]))
+    tl.go_near(tl.points.pads_m[link][:2], tl.u(c.distance_m), turn_rad=PRESS_TURN[f"{hand}_elbow"],
+               region=tl.c.bump_region_m, spread_rad=c.spread_rad)
+    start = tl.t
+    watch = tl.look_somewhere(c.task_watch_share)
+    duration = tl.u(c.rest_s)
+    tl.call(tl.t, "rest_elbow", hand, link, duration=round(duration, 3), force_n=round(tl.u(c.force_n), 1))
+    tl.t += duration + c.after_s
+    tl.segments.append(Segment(start, tl.t, "lean", f"{hand} elbow resting on {link}, watching {watch}"))
+
+
 def idle(tl: Timeline, bounds: tuple[float, float]) -> None:
     """Stand and look around: at the task or elsewhere (no touch)."""
     duration = tl.u(bounds)
@@ -157,5 +199,5 @@ def idle(tl: Timeline, bounds: tuple[float, float]) -> None:
 
 INTERACTIONS: dict[str, Callable[[Timeline], None]] = {
     "guide": guide, "distracted": distracted, "blind": blind, "other_hand": other_hand, "brush": brush, "bump": bump,
-    "phantom": phantom,
+    "phantom": phantom, "press": press, "lean": lean,
 }

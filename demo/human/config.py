@@ -11,7 +11,7 @@ class HumanConfig:
     """How the scripted person moves (SI units)."""
 
     control_period_s: float = 0.02       # targets and IK at 50 Hz; forces every physics step
-    head_speed_rad_s: float = 3.0        # head turns (a glance of ~1 rad takes ~0.35 s)
+    head_speed_rad_s: float = 5.0        # head turns: a look back of 1.5 rad in 0.3 s (people turn the head at 5-8 rad/s in gaze shifts)
     turn_speed_rad_s: float = 1.5        # body yaw while walking
     walk_accel_m_s2: float = 1.0         # walking starts and stops this briskly
     step_length_m: float = 0.35          # leg swing phase advances pi per step
