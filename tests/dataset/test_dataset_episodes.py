@@ -48,8 +48,7 @@ def test_plans_cover_every_kind_build_and_both_arms():
 
 
 def test_a_mix_with_one_kind_gives_only_that_kind():
-    only_bumps = EpisodeConfig(mix=EpisodeMix(guide=0, distracted=0, blind=0, other_hand=0, brush=0, bump=1,
-                                                     phantom=0))
+    only_bumps = EpisodeConfig(mix=EpisodeMix(**{k: float(k == "bump") for k in KINDS}))
     assert {s.kind for p in _plans(5, only_bumps) for s in p.segments} == {"bump"}
 
 
