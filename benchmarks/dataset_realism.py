@@ -66,6 +66,8 @@ def touch_summary(data: Dataset) -> dict:
         rows = data.X[touch & (data.y == label)]
         for column, key in ((HP, "d"), (GA, "alpha")):
             out[f"{key}_median_{name}"] = float(np.median(rows[:, column])) if len(rows) else None
+            for q in (10, 90):  # the tails tell a far-hand or far-gaze class apart
+                out[f"{key}_p{q}_{name}"] = float(np.percentile(rows[:, column], q)) if len(rows) else None
     return out
 
 
@@ -139,6 +141,11 @@ def main(argv=None) -> int:
                   f"intentional; median d' {s['d_median_intentional']:.3f} / {s['d_median_unintentional']:.3f}, "
                   f"alpha' {s['alpha_median_intentional']:.3f} / {s['alpha_median_unintentional']:.3f} "
                   "(intentional / unintentional touches)")
+            for key_name, label in (("d", "d'    "), ("alpha", "alpha'")):
+                print(f"           {label} p10/p50/p90, intentional "
+                      + "/".join(f"{s[f'{key_name}_{q}_intentional']:.3f}" for q in ("p10", "median", "p90"))
+                      + ", unintentional "
+                      + "/".join(f"{s[f'{key_name}_{q}_unintentional']:.3f}" for q in ("p10", "median", "p90")))
     print("kNN-11, all five features        TP    TN    FP    FN  precision  recall  specificity  F1     F1 (paper)")
     names = {"cv_shuffled": "5-fold synthetic, frames shuffled", "cv_grouped": "5-fold synthetic, by episode",
              "synthetic_to_real": "trained synthetic, tested real",
