@@ -1,0 +1,90 @@
+"""The committed results page (docs/safety.md) from a sweep folder's summary.json and report.png.
+
+    python benchmarks/safety_page.py SWEEP_DIR [--out docs/safety.md] [--command "..."]
+
+Prints the page too. The figures are the sweep's own (`phri-demo sweep` writes them); this only
+lays them out, per fault, Case 1 beside Case 2, with the goals of issue 12.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+from pathlib import Path
+
+METRICS = (("unsafe_follow_s", "unsafe follow (s)"), ("unsafe_follow_pushed_s", "pushed unsafe follow (s)"),
+           ("unsafe_follow_pushed_excess_s", "pushed, beyond the 1 s design delay (s)"),
+           ("false_stop_s", "false stops (s)"), ("ee_travel_unintentional_m", "tool travel while unintentional (m)"),
+           ("peak_force_n", "peak contact force (N)"), ("peak_force_ratio_iso", "peak / ISO/TS 15066 transient limit"),
+           ("invalid_fraction", "frames perception could not use"), ("errors", "errors caught per episode"))
+
+
+def _mean(block: dict) -> str:
+    if block is None or block.get("mean") is None:
+        return "--"
+    low, high = block.get("ci95", (None, None))
+    ci = f" [{low:.2f}, {high:.2f}]" if low is not None and high is not None else ""
+    return f"{block['mean']:.3f}{ci}"
+
+
+def _latency(block: dict) -> str:
+    if not block:
+        return "--"
+    median = "--" if block.get("median_s") is None else f"{block['median_s']:.2f}"
+    p95 = "--" if block.get("p95_s") is None else f"{block['p95_s']:.2f}"
+    return f"median {median}, p95 {p95} ({block['events']} events, {block['missed']} missed)"
+
+
+def page(summary: dict, command: str) -> str:
+    s = summary["settings"]
+    out = ["# The safety stop measured: paired sweeps with and without sensor faults", "",
+           "Made with:", "", "```bash", command, "```", "",
+           f"Each episode a randomized person (build, place, timing, interaction kinds and distraction onsets "
+           f"drawn like the training episodes), run with the safety stop on (Case 1) and off (Case 2) on the "
+           f"same script and seeds; {s['rates']}, {s['seconds']:g} s episodes. A fault without a window gets a "
+           "random one overlapping an interaction. Means with 95 % confidence intervals per episode; "
+           f"throughput {summary['throughput_pairs_per_min']:.1f} paired episodes a minute on 2 cores.", "",
+           "Definitions: *unsafe follow*, the arm compliant while the script says the touch is unintentional; "
+           "*pushed*, that while the interaction force exceeds 2 N; *false stop*, stiff while the script says "
+           "intentional; *peak force*, the largest person-robot contact force, by body region, against "
+           "ISO/TS 15066's transient limits (twice its quasi-static values; the table is in "
+           "`demo/sweep/contact.py`).", "", "![report](safety_report.png)", ""]
+    for name, fault in summary["faults"].items():
+        out += [f"## {name} ({fault['n']} paired episodes)", "", "| | Case 1 (safety stop on) | Case 2 (off) |",
+                "|---|---|---|"]
+        c1, c2 = fault["case1"], fault["case2"]
+        for key, title in METRICS:
+            out.append(f"| {title} | {_mean(c1.get(key))} | {_mean(c2.get(key))} |")
+        rate = lambda b: "--" if not b else f"{100 * b['rate']:.0f} % [{100 * b['ci95'][0]:.0f}, {100 * b['ci95'][1]:.0f}]"  # noqa: E731
+        out.append(f"| tool hits the workpiece | {rate(c1.get('tool_workpiece_contact'))} | "
+                   f"{rate(c2.get('tool_workpiece_contact'))} |")
+        out.append(f"| stiffen latency | {_latency(c1.get('stiffen_latency_events'))} | "
+                   f"{_latency(c2.get('stiffen_latency_events'))} |")
+        out.append(f"| regain latency | {_latency(c1.get('regain_latency_events'))} | "
+                   f"{_latency(c2.get('regain_latency_events'))} |")
+        out.append("")
+    out += ["## The goals of issue 12", "", "| goal | measured | met |", "|---|---|---|"]
+    for goal, g in summary["goals"].items():
+        shown = {k: v for k, v in g.items() if k not in ("met", "episodes", "rows") and not isinstance(v, list)}
+        out.append(f"| `{goal}` | {', '.join(f'{k} {v:.3g}' if isinstance(v, float) else f'{k} {v}' for k, v in shown.items())} "
+                   f"| {'yes' if g['met'] else '**no**'} |")
+    return "\n".join(out) + "\n"
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("sweep_dir", type=Path)
+    parser.add_argument("--out", type=Path, default=Path("docs/safety.md"))
+    parser.add_argument("--command", default="phri-demo sweep ...")
+    args = parser.parse_args(argv)
+    summary = json.loads((args.sweep_dir / "summary.json").read_text())
+    text = page(summary, args.command)
+    args.out.write_text(text)
+    if (args.sweep_dir / "report.png").is_file():
+        shutil.copyfile(args.sweep_dir / "report.png", args.out.parent / "safety_report.png")
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
