@@ -1,6 +1,9 @@
 """The committed results page (docs/safety.md) from a sweep folder's summary.json and report.png.
 
-    python benchmarks/safety_page.py SWEEP_DIR [--out docs/safety.md] [--command "..."]
+    python benchmarks/safety_page.py SWEEP_DIR [MORE_SWEEP_DIRS ...] [--out docs/safety.md] [--command "..."]
+
+Several folders (say 60 episodes without faults, then 20 per fault) give one page, each its own
+part with its own goals.
 
 Prints the page too. The figures are the sweep's own (`phri-demo sweep` writes them); this only
 lays them out, per fault, Case 1 beside Case 2, with the goals of issue 12.
@@ -35,20 +38,28 @@ def _latency(block: dict) -> str:
     return f"median {median}, p95 {p95} ({block['events']} events, {block['missed']} missed)"
 
 
-def page(summary: dict, command: str) -> str:
-    s = summary["settings"]
+def page(summaries: list[dict], command: str) -> str:
+    s = summaries[0]["settings"]
     out = ["# The safety stop measured: paired sweeps with and without sensor faults", "",
            "Made with:", "", "```bash", command, "```", "",
            f"Each episode a randomized person (build, place, timing, interaction kinds and distraction onsets "
            f"drawn like the training episodes), run with the safety stop on (Case 1) and off (Case 2) on the "
            f"same script and seeds; {s['rates']}, {s['seconds']:g} s episodes. A fault without a window gets a "
-           "random one overlapping an interaction. Means with 95 % confidence intervals per episode; "
-           f"throughput {summary['throughput_pairs_per_min']:.1f} paired episodes a minute on 2 cores.", "",
+           "random one overlapping an interaction. Means with 95 % confidence intervals per episode.", "",
            "Definitions: *unsafe follow*, the arm compliant while the script says the touch is unintentional; "
            "*pushed*, that while the interaction force exceeds 2 N; *false stop*, stiff while the script says "
            "intentional; *peak force*, the largest person-robot contact force, by body region, against "
            "ISO/TS 15066's transient limits (twice its quasi-static values; the table is in "
            "`demo/sweep/contact.py`).", "", "![report](safety_report.png)", ""]
+    for summary in summaries:
+        out += _part(summary)
+    return "\n".join(out) + "\n"
+
+
+def _part(summary: dict) -> list[str]:
+    s = summary["settings"]
+    out = [f"# {s['episodes']} episodes, faults {', '.join(s['faults'])}: "
+           f"{summary['throughput_pairs_per_min']:.1f} paired episodes a minute on 2 cores", ""]
     for name, fault in summary["faults"].items():
         out += [f"## {name} ({fault['n']} paired episodes)", "", "| | Case 1 (safety stop on) | Case 2 (off) |",
                 "|---|---|---|"]
@@ -63,25 +74,26 @@ def page(summary: dict, command: str) -> str:
         out.append(f"| regain latency | {_latency(c1.get('regain_latency_events'))} | "
                    f"{_latency(c2.get('regain_latency_events'))} |")
         out.append("")
-    out += ["## The goals of issue 12", "", "| goal | measured | met |", "|---|---|---|"]
+    out += ["## The goals of issue 12, on these episodes", "", "| goal | measured | met |", "|---|---|---|"]
     for goal, g in summary["goals"].items():
         shown = {k: v for k, v in g.items() if k not in ("met", "episodes", "rows") and not isinstance(v, list)}
         out.append(f"| `{goal}` | {', '.join(f'{k} {v:.3g}' if isinstance(v, float) else f'{k} {v}' for k, v in shown.items())} "
                    f"| {'yes' if g['met'] else '**no**'} |")
-    return "\n".join(out) + "\n"
+    return out + [""]
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("sweep_dir", type=Path)
+    parser.add_argument("sweep_dirs", type=Path, nargs="+")
     parser.add_argument("--out", type=Path, default=Path("docs/safety.md"))
     parser.add_argument("--command", default="phri-demo sweep ...")
     args = parser.parse_args(argv)
-    summary = json.loads((args.sweep_dir / "summary.json").read_text())
-    text = page(summary, args.command)
+    summaries = [json.loads((d / "summary.json").read_text()) for d in args.sweep_dirs]
+    text = page(summaries, args.command)
     args.out.write_text(text)
-    if (args.sweep_dir / "report.png").is_file():
-        shutil.copyfile(args.sweep_dir / "report.png", args.out.parent / "safety_report.png")
+    report = args.sweep_dirs[-1] / "report.png"  # the one with every fault
+    if report.is_file():
+        shutil.copyfile(report, args.out.parent / "safety_report.png")
     print(text)
     return 0
 
