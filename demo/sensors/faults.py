@@ -46,11 +46,10 @@ class CameraFreeze(Fault):
 
 
 @dataclass
-class CameraDelay(Fault):
-    """Frames arrive ``delay_s`` late: what is delivered at t was captured at t - delay_s."""
+class Delay(Fault):
+    """Readings arrive ``delay_s`` late: what is delivered at t was captured at t - delay_s."""
 
     delay_s: float = 0.5
-    stream = "camera"
     _queue: list = field(default_factory=list, repr=False)
 
     def apply(self, reading, t, rng):
@@ -60,6 +59,13 @@ class CameraDelay(Fault):
 
     def reset(self) -> None:
         self._queue.clear()
+
+
+@dataclass
+class CameraDelay(Delay):
+    """Camera frames arrive ``delay_s`` late."""
+
+    stream = "camera"
 
 
 def _newest_captured_by(queue: list, t_limit: float):
@@ -230,20 +236,10 @@ class ArmBusDead(Fault):
 
 
 @dataclass
-class PadDelay(Fault):
+class PadDelay(Delay):
     """Pad readings arrive ``delay_s`` late: at t the pads read as they were at t - delay_s."""
 
-    delay_s: float = 0.5
     stream = "pads"
-    _queue: list = field(default_factory=list, repr=False)
-
-    def apply(self, reading, t, rng):
-        self._queue.append(reading)
-        delayed = _newest_captured_by(self._queue, t - self.delay_s)  # also drops what is too old to matter
-        return delayed if self.active(t) else reading
-
-    def reset(self) -> None:
-        self._queue.clear()
 
 
 @dataclass(frozen=True)

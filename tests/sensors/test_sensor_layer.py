@@ -88,3 +88,42 @@ def test_suite_routes_faults_and_labels_the_active_ones():
     suite = SensorSuite.build([parse_fault("camera_drop@1-2"), parse_fault("gaze_loss@1.5-3")])
     assert [f.spec for f in suite.chains["camera"].faults] == ["camera_drop@1-2"]
     assert suite.active_label(0.5) == "" and suite.active_label(1.6) == "camera_drop@1-2+gaze_loss@1.5-3"
+
+
+@pytest.mark.parametrize("spec, stream", [("camera_delay:0.5", "camera"), ("pad_delay:0.5", "pads")])
+def test_a_delay_delivers_what_was_captured_that_long_ago(spec, stream):
+    chain = SensorChain(stream, [parse_fault(spec)])
+    out = [chain.push(Reading(stream, k, 0.25 * k, k), 0.25 * k) for k in range(6)]
+    assert [None if r is None else r.value for r in out] == [None, None, 0, 1, 2, 3]
+    assert out[-1].capture_t == 0.75  # its age shows: perception refuses what is too old
+
+
+def test_a_dead_arm_bus_keeps_its_last_values_and_their_old_times():
+    names = ("right_wrist_18_sensor", "left_wrist_40_sensor")
+    chain = SensorChain("pads", [parse_fault("arm_bus_dead:right@1-9")])
+    chain.push(Reading("pads", 1, 0.5, PadValues(np.array([1.0, 0.0]), names, np.array([0.4, 0.3]))), 0.5)
+    out = chain.push(Reading("pads", 2, 2.0, PadValues(np.array([0.0, 1.0]), names, np.array([1.9, 1.8]))), 2.0)
+    assert out.value.values.tolist() == [1.0, 1.0] and out.value.capture_t.tolist() == [0.4, 1.8]
+
+
+def test_gaze_bias_rotates_about_the_head():
+    gaze = Reading("gaze", 1, 0.0, GazeEstimate(np.array([10.0, 10.0]), np.array([20.0, 10.0])))
+    out = SensorChain("gaze", [parse_fault(f"gaze_bias:{np.pi / 2}")]).push(gaze, 0.0)
+    assert np.allclose(out.value.gaze_px, [10.0, 20.0]) and np.allclose(out.value.head_px, [10.0, 10.0])
+
+
+def test_pose_faults_lift_add_and_impersonate():
+    from pipeline.skeleton import KEYPOINT_INDEX
+
+    user = Skeleton(np.zeros((25, 2)), np.tile([1.0, -0.3, 1.0], (25, 1)) + np.arange(25)[:, None] * 0.01,
+                    np.full(25, 0.8))
+    reading = Reading("pose", 1, 0.0, [user])
+    lifted = SensorChain("pose", [parse_fault("keypoint_jump:right_wrist:0.64")]).push(reading, 0.0).value[0]
+    k = KEYPOINT_INDEX["right_wrist"]
+    assert lifted.points[k, 2] == pytest.approx(user.points[k, 2] + 0.64)
+    ghosts = SensorChain("pose", [parse_fault("spurious_skeletons:3")]).push(reading, 0.0).value
+    assert len(ghosts) == 4 and all(np.ptp(g.points, axis=0).max() < 0.3 for g in ghosts[1:])
+    crowd = SensorChain("pose", [parse_fault("bystander")]).push(reading, 0.0).value
+    stranger = crowd[1]  # the user's shape moved along the table, fully seen: select_user prefers it
+    assert len(crowd) == 2 and np.allclose(stranger.points - user.points, (-0.3, -0.9, 0.0))
+    assert stranger.n_detected == 25 and stranger.total_score > user.total_score
