@@ -59,7 +59,7 @@ class CellEnv:
         self.model, self.full = model, full_classifier
         self._video_factory, self._sensors = video, sensors
         self.world = None
-        self._started = False
+        self._started = self._ended = False
         self._build()
 
     # ------------------------------------------------------------------------------------------
@@ -133,8 +133,6 @@ class CellEnv:
             return info["observation"], reward, True, False, info
         self._perceive()
         return self._observation, reward, False, False, info
-
-    _ended = False
 
     def _perceive(self) -> None:
         self._ended = False

@@ -8,7 +8,6 @@ interest, read from a simulated world once per process.
 from __future__ import annotations
 
 import functools
-import re
 from collections import defaultdict
 from dataclasses import dataclass
 from types import MappingProxyType
@@ -19,7 +18,6 @@ import numpy as np
 from .world import World, WorldConfig
 
 Point = tuple[float, float, float]
-_PAD_OF_LINK = re.compile(r"_\d+_sensor$")  # "right_wrist_3_sensor" -> "right_wrist"
 
 
 @dataclass(frozen=True)
@@ -38,11 +36,12 @@ def ready_landmarks() -> Landmarks:
     # no pad colours to keep (the camera renders nothing until asked).
     world = World(WorldConfig(self_collision=False, static_layer=False, recolour_pads=False))
     try:
+        carrier = {pad.name: pad.carrier for pad in world.robot.pads}  # the robot's own pad registry
         pads: dict[str, list[np.ndarray]] = defaultdict(list)
         names: dict[str, list[str]] = defaultdict(list)
         for name, position in zip(world.skin.sensor_names, world.skin.sensor_positions()):
-            pads[_PAD_OF_LINK.sub("", name)].append(position)
-            names[_PAD_OF_LINK.sub("", name)].append(name)
+            pads[carrier[name]].append(position)
+            names[carrier[name]].append(name)
         centres = {link: _point(np.mean(positions, axis=0)) for link, positions in pads.items()}
         pois = {name: _point(position) for name, position in world.pois.positions().items()}
     finally:

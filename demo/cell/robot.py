@@ -19,6 +19,14 @@ BASE_POSITION_M = (0.0, 0.0, 0.924)  # torso origin above the floor, facing +x
 PAD_SUFFIX = "_sensor"
 # How urdf/generate_baxter.py names a pad: k is the sensor's index in the real recording.
 PAD_NAME = re.compile(r"^(?P<side>right|left)_(?P<link>\w+)_(?P<k>\d+)" + PAD_SUFFIX + "$")
+
+
+def urdf_pad_names(urdf_path: Path | str = DEFAULT_URDF) -> tuple[str, ...]:
+    """The pads' link names in a robot file, without loading it into PyBullet (option checks)."""
+    links = (e.get("name", "") for e in ET.parse(urdf_path).getroot().iter("link"))
+    return tuple(n for n in links if PAD_NAME.match(n))
+
+
 # Links that touch at the zero pose within this gap are treated as permanently overlapping.
 SELF_COLLISION_EXCLUSION_GAP_M = 0.002
 

@@ -1,7 +1,6 @@
 """The options `run` and `compare` share, and their checks before any simulation."""
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -38,7 +37,7 @@ class CaseOptions:
 def check_case_options(args) -> CaseOptions:
     """Every option checked (files there and of the right kind, faults parsed, the output folder
     free or cleared), so a mistake costs no simulation."""
-    from demo.commands._checks import dataset_file, input_file, non_negative_int
+    from demo.commands._checks import dataset_file, input_file, non_negative_int, output_dir
     from demo.runs.outputs import prepare_output_folder
 
     non_negative_int(args.seed, "--seed")
@@ -54,19 +53,17 @@ def check_case_options(args) -> CaseOptions:
         model_file = input_file(args.model, "--model")
         load_model(model_file)
     faults = parse_faults(args.fault)
-    out = prepare_output_folder(args.out, args.overwrite)
+    out = output_dir(prepare_output_folder(args.out, args.overwrite), "--out")
     return CaseOptions(out, args.seed, None if train_data is None else str(train_data),
                        None if model_file is None else str(model_file), faults, not args.no_video)
 
 
 def parse_faults(specs) -> tuple[str, ...]:
     """The --fault options, each checked now, pads named by the robot's URDF."""
-    from demo.cell.robot import DEFAULT_URDF
     from demo.sensors.faults import check_targets, parse_fault
 
     faults = [parse_fault(spec) for spec in specs]
-    if faults:
-        check_targets(faults, re.findall(r'<link name="(\w+_sensor)"', DEFAULT_URDF.read_text()))
+    check_targets(faults)
     return tuple(s.strip() for s in specs)
 
 

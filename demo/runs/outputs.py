@@ -33,9 +33,8 @@ def previous_outputs(out_dir: Path) -> list[Path]:
 
 
 def prepare_output_folder(out_dir: Path, overwrite: bool) -> Path:
-    """Refuse a folder with another run's outputs, or (``overwrite``) clear them."""
-    from demo.commands._checks import output_dir
-
+    """Refuse a folder with another run's outputs, or (``overwrite``) clear them; returns it.
+    (Whether it can be written is the command's check, after this.)"""
     out_dir = Path(out_dir)
     found = previous_outputs(out_dir)
     if found and not overwrite:
@@ -51,7 +50,7 @@ def prepare_output_folder(out_dir: Path, overwrite: bool) -> Path:
                 path.rmdir()
         else:
             path.unlink()
-    return output_dir(out_dir, "--out")
+    return out_dir
 
 
 def model_source(train_data: str | None, model_file: str | None) -> dict:

@@ -340,8 +340,13 @@ def parse_fault(spec: str) -> Fault:
     return kind.make(*params, t0=t0, t1=t1, spec=text)
 
 
-def check_targets(faults, pad_names) -> None:
-    """Every pad a fault names must exist: a typo is an error before the run, not a silent no-op."""
+def check_targets(faults, pad_names=None) -> None:
+    """Every pad a fault names must exist: a typo is an error before the run, not a silent no-op.
+    ``pad_names``: the robot's (default: those of the project's Baxter URDF)."""
+    if pad_names is None and any(getattr(f, "pad", None) is not None for f in faults):
+        from demo.cell.robot import urdf_pad_names
+
+        pad_names = urdf_pad_names()
     for fault in faults:
         pad = getattr(fault, "pad", None)
         if pad is not None and pad not in pad_names:

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import math
 import os
-import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -76,11 +75,10 @@ def parse_fault_choice(text: str, seconds: float) -> FaultChoice:
 def _check_pad(fault, text: str) -> None:
     if getattr(fault, "pad", None) is None:
         return
-    from demo.cell.robot import DEFAULT_URDF
     from demo.sensors.faults import check_targets
 
     try:
-        check_targets([fault], re.findall(r'<link name="(\w+_sensor)"', DEFAULT_URDF.read_text()))
+        check_targets([fault])
     except InputError as exc:
         raise InputError(f"--faults: {exc}") from None
 
