@@ -28,7 +28,7 @@ class CaseConfig:
     seed: int = 0
     physics_hz: float = 1000.0
     pipeline_hz: float = 10.0  # the paper's camera pipeline ran at about 4-10 Hz
-    camera_width_px: int = 320
+    camera_width_px: int = 424
     camera_height_px: int = 240
     video: VideoConfig | None = field(default_factory=VideoConfig)
     faults: Sequence = ()  # demo.sensors.Fault objects (demo.sensors.faults.parse_fault)

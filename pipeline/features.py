@@ -9,6 +9,9 @@ gets", values beyond the training maxima clipped to 1):
   computed only if some active sensor has ``d_Lj <= d_Rj``, to the right hand only if some has
   ``d_Rj < d_Lj``, otherwise 1 (ties go to the left hand); other POIs are never gated;
 - speeds are backward differences over the real time between frames, divided by their maxima;
+  the hand speed d_dot' is that of the (hand, sensor) pair that gives d', against the same
+  pair's distance when it was last measured, whether that sensor was active then or not (see
+  "Hand speed" below);
 - the reduced vector is ``[gamma', d', d_dot', alpha', alpha_dot']`` with ``gamma' = max_j
   gamma_j``, ``d' = min_hj d_hj``, ``alpha' = min_i alpha_i`` and the speeds of d' and alpha'.
 
@@ -16,12 +19,20 @@ Fail-safe: every value the reduced vector needs must be finite, or that feature 
 frame is invalid (the runtime then counts it as unintentional). During a touch both hands must
 be detected (the hidden one might be the one touching), and the gaze and all ungated POIs must be
 known. Frames without touch need no hands (gating makes d' = 1). Speeds are taken against the
-last frame whose d' and alpha' were known, over the real time since then, so one lost frame
-does not also cost the next.
+last frame whose value was known, over the real time since then, so one lost frame does not
+also cost the next.
+
+Hand speed: the backward difference of the gated d' itself jumps from 1 to the touch distance
+when a touch starts and back when it ends, so every touch would start (and end) at full hand
+speed. The paper's data shows no such jump (file 1: median hand speed 0.046 on the first
+touch frame, 0.035 during touches, and it varies in frames without touch), so d_dot' is the
+rate of change of the distance of the pair that gives d' now, measured in metres, ungated; 0
+without touch (d' stays 1) and when that pair was never measured before.
 """
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -31,6 +42,8 @@ from .observation import LEFT_HAND_POI, RIGHT_HAND_POI, Observation
 from .scaling import FeatureScaling
 
 DEFAULT_POIS = (LEFT_HAND_POI, RIGHT_HAND_POI, "tool_tip", "screen", "workpiece")
+_HISTORY_FRAMES = 16   # frames kept for the speed baseline (0.5 s at 30 Hz)
+_SPEED_EPS_S = 1e-6    # frame times are sums of physics steps: 0.2 s may read 0.19999999
 
 
 @dataclass(frozen=True)
@@ -43,14 +56,23 @@ class FeatureConfig:
       counts, touched or not).
     - ``touch_threshold``: a sensor reading at or above it is active.
     - ``compute_full``: also build the full per-sensor vector (a little slower).
+    - ``speed_baseline_s``: the reduced vector's speeds are taken against the newest earlier
+      frame at least this much older that has the value (else the last one that has it).
     """
 
     poi_names: tuple[str, ...] = DEFAULT_POIS
     gating: bool = True
     touch_threshold: float = 0.5
     compute_full: bool = True
+    # Speeds span at least this long: the previous frame at the paper's 4-5 Hz, two frames back
+    # at 10 Hz. Over one 0.1 s frame, estimation noise alone reads as fast motion (the gaze
+    # angle's frame-to-frame jitter as 3 rad/s), and a model trained on 4 Hz data would see
+    # every 10 Hz frame as a moving gaze.
+    speed_baseline_s: float = 0.2
 
     def __post_init__(self) -> None:
+        if not self.speed_baseline_s >= 0:
+            raise ValueError(f"FeatureConfig.speed_baseline_s must be >= 0, got {self.speed_baseline_s}")
         names = tuple(str(n) for n in self.poi_names)
         if len(set(names)) != len(names):
             raise ValueError(f"FeatureConfig.poi_names has duplicates: {names}")
@@ -61,9 +83,10 @@ class FeatureConfig:
 class FrameFeatures:
     """The features of one frame.
 
-    ``reduced`` is ``[gamma', d', d_dot', alpha', alpha_dot']``; ``d_m`` and ``alpha_rad`` are the
-    unscaled d' and alpha' (m, rad; inf when the frame has no active sensor / only gated POIs),
-    what :meth:`FeatureScaling.fit_episodes` fits on; ``full`` is the per-sensor vector laid out
+    ``reduced`` is ``[gamma', d', d_dot', alpha', alpha_dot']``; ``d_m``, ``d_dot_mps`` and
+    ``alpha_rad`` are the unscaled d', d_dot' and alpha' (m, m/s, rad; d_m inf when the frame has
+    no active sensor, alpha_rad inf with only gated POIs), what :meth:`FeatureScaling.fit_episodes`
+    fits on; ``full`` is the per-sensor vector laid out
     as :func:`full_feature_names` says (None when not computed).
     """
 
@@ -72,6 +95,7 @@ class FrameFeatures:
     d_m: float
     alpha_rad: float
     full: np.ndarray | None = field(default=None, repr=False)
+    d_dot_mps: float = 0.0  # the unscaled hand speed d_dot' (m/s), what the scaling fits d_dot_max on
 
     @property
     def valid(self) -> bool:
@@ -148,24 +172,32 @@ def backward_speed(now, before, dt_s: float, value_max: float, speed_max: float)
     return np.minimum(np.abs(np.asarray(now) - before) * value_max / (dt_s * speed_max), 1.0)
 
 
-def reduced_from_raw(t_s, gamma, d_m, alpha_rad, scaling: FeatureScaling) -> np.ndarray:
-    """The reduced vectors (n x 5) of one episode from its raw per-frame values.
+def reduced_from_raw(t_s, gamma, d_m, alpha_rad, scaling: FeatureScaling, d_dot_mps,
+                     speed_baseline_s: float | None = None) -> np.ndarray:
+    """The reduced vectors (n x 5) of one episode from its raw per-frame values
+    (``FrameFeatures.t``, ``.gamma``, ``.d_m``, ``.alpha_rad``, ``.d_dot_mps``).
 
-    Gives exactly what :class:`FeatureExtractor` gives frame by frame, so that data can be
-    recorded raw and scaled once the constants are fitted.
+    Gives exactly what :class:`FeatureExtractor` gives frame by frame (for an episode without
+    invalid frames), so that data can be recorded raw and scaled once the constants are fitted.
     """
-    t, g, d_raw, a_raw = (np.asarray(x, dtype=float).reshape(-1) for x in (t_s, gamma, d_m, alpha_rad))
-    if not (t.size == g.size == d_raw.size == a_raw.size):
-        raise ValueError("reduced_from_raw: t_s, gamma, d_m and alpha_rad must have the same length")
+    t, g, d_raw, a_raw, dd_raw = (np.asarray(x, dtype=float).reshape(-1)
+                                  for x in (t_s, gamma, d_m, alpha_rad, d_dot_mps))
+    if not (t.size == g.size == d_raw.size == a_raw.size == dd_raw.size):
+        raise ValueError("reduced_from_raw: t_s, gamma, d_m, alpha_rad and d_dot_mps must have the same length")
     dt = np.diff(t)
     if np.any(~(dt > 0)):
         raise ValueError("reduced_from_raw: time stamps must increase")
     d = scale_to_unit(d_raw, scaling.d_max_m)
     a = scale_to_unit(a_raw, scaling.alpha_max_rad)
-    d_dot = np.zeros_like(d)
+    d_dot = scale_to_unit(dd_raw, scaling.d_dot_max_mps)
+    baseline = FeatureConfig().speed_baseline_s if speed_baseline_s is None else speed_baseline_s
+    # each frame against the newest one at least the baseline older, else the one before it
+    ref = np.searchsorted(t, t - baseline + _SPEED_EPS_S, side="right") - 1
+    ref = np.minimum(ref, np.arange(t.size) - 1)
+    ref[1:] = np.where(ref[1:] < 0, np.arange(t.size)[1:] - 1, ref[1:])
     a_dot = np.zeros_like(a)
-    d_dot[1:] = backward_speed(d[1:], d[:-1], dt, scaling.d_max_m, scaling.d_dot_max_mps)
-    a_dot[1:] = backward_speed(a[1:], a[:-1], dt, scaling.alpha_max_rad, scaling.alpha_dot_max_radps)
+    a_dot[1:] = backward_speed(a[1:], a[ref[1:]], t[1:] - t[ref[1:]], scaling.alpha_max_rad,
+                               scaling.alpha_dot_max_radps)
     return np.column_stack([g, d, d_dot, a, a_dot])
 
 
@@ -197,6 +229,11 @@ class FeatureExtractor:
         self._prev_d = self._prev_alpha = math.nan
         self._prev_d_full = self._prev_alpha_full = None
         self._n_sensors: int | None = None
+        # every (hand, sensor) distance when last measured, and when: for the hand speed
+        self._pair_m = self._pair_t = None
+        # the last frames' distances and (valid frames') alpha', for speeds over the baseline
+        self._dist_history: deque = deque(maxlen=_HISTORY_FRAMES)
+        self._alpha_history: deque = deque(maxlen=_HISTORY_FRAMES)
 
     def update(self, obs: Observation) -> FrameFeatures:
         s, cfg = self.scaling, self.config
@@ -211,6 +248,8 @@ class FeatureExtractor:
         touch = obs.touch
         if self._n_sensors is None:
             self._n_sensors = touch.size
+            self._pair_m = np.full((2, touch.size), np.nan)
+            self._pair_t = np.full((2, touch.size), np.nan)
         elif touch.size != self._n_sensors:
             raise ValueError(f"number of sensors changed from {self._n_sensors} to {touch.size}")
 
@@ -221,15 +260,18 @@ class FeatureExtractor:
         used = touched if cfg.gating else np.ones(touch.size, dtype=bool)
         any_used = any_touch if cfg.gating else touch.size > 0
 
-        dist_m = None
-        if any_used or cfg.compute_full:
-            dist_m = hand_sensor_distances_m(np.array((obs.hand_left, obs.hand_right)), obs.sensor_positions)
+        dist_m = hand_sensor_distances_m(np.array((obs.hand_left, obs.hand_right)), obs.sensor_positions)
+        d_dot_mps = 0.0
         if any_used:
             near = dist_m[:, used] if cfg.gating else dist_m
             d_m = float(near.min())
             left_on, right_on = hand_gaze_gates(near)
+            d_dot_mps = self._pair_speed(dist_m, used, d_m, t)
         else:
             d_m, left_on, right_on = math.inf, False, False
+        seen = np.isfinite(dist_m)
+        self._pair_m[seen], self._pair_t[seen] = dist_m[seen], t
+        self._dist_history.append((t, dist_m))
 
         angles = self._gaze_angles(obs, left_on, right_on)
         if any(a != a for a in angles):  # NaN anywhere: Python's min() would hide it
@@ -237,25 +279,53 @@ class FeatureExtractor:
         else:
             alpha_rad = min(angles, default=math.inf)
         if not touch_known and cfg.gating:  # which sensors gate d' and the hand angles is unknown
-            d_m = alpha_rad = math.nan
+            d_m = alpha_rad = d_dot_mps = math.nan
 
         d = _unit(d_m / s.d_max_m)
         alpha = _unit(alpha_rad / s.alpha_max_rad)
-        if dt is None:
-            d_dot = alpha_dot = 0.0
+        d_dot = _unit(d_dot_mps / s.d_dot_max_mps)
+        reference = self._alpha_reference(t)
+        if reference is None:
+            alpha_dot = 0.0
         else:
-            d_dot = _unit(abs(d - self._prev_d) * s.d_max_m / (dt * s.d_dot_max_mps))
-            alpha_dot = _unit(abs(alpha - self._prev_alpha) * s.alpha_max_rad / (dt * s.alpha_dot_max_radps))
+            t_ref, alpha_ref = reference
+            alpha_dot = _unit(abs(alpha - alpha_ref) * s.alpha_max_rad / ((t - t_ref) * s.alpha_dot_max_radps))
 
         full = None
         if cfg.compute_full:
             full = self._full_vector(touched, touch_known, used, dist_m, np.array(angles), dt)
         if math.isfinite(d) and math.isfinite(alpha):
             self._prev_t, self._prev_d, self._prev_alpha = t, d, alpha
+            self._alpha_history.append((t, alpha))
             if full is not None:
                 self._prev_d_full, self._prev_alpha_full = self._d_full, self._alpha_full
         self._last_t = t
-        return FrameFeatures(t, np.array((gamma, d, d_dot, alpha, alpha_dot)), d_m, alpha_rad, full)
+        return FrameFeatures(t, np.array((gamma, d, d_dot, alpha, alpha_dot)), d_m, alpha_rad, full, d_dot_mps)
+
+    def _pair_speed(self, dist_m: np.ndarray, used: np.ndarray, d_m: float, t: float) -> float:
+        """|rate of change| (m/s) of the distance of the (hand, sensor) pair that gives d' now,
+        against that pair when last measured (NaN when d' is not known, 0 when never measured)."""
+        if not math.isfinite(d_m):
+            return math.nan
+        candidates = np.where(used[None, :], dist_m, np.inf)
+        hand, sensor = np.unravel_index(int(np.argmin(candidates)), candidates.shape)
+        before, t_before = self._pair_m[hand, sensor], self._pair_t[hand, sensor]  # the last measured
+        for t_old, dist_old in reversed(self._dist_history):  # ... or one a baseline back
+            if t_old <= t - self.config.speed_baseline_s + _SPEED_EPS_S and math.isfinite(dist_old[hand, sensor]):
+                before, t_before = dist_old[hand, sensor], t_old
+                break
+        if not math.isfinite(before):
+            return 0.0
+        return abs(d_m - float(before)) / (t - float(t_before))
+
+    def _alpha_reference(self, t: float) -> tuple[float, float] | None:
+        """(t, alpha') of the frame the gaze speed is taken against; None before any."""
+        if self._prev_t is None:
+            return None
+        for t_old, alpha_old in reversed(self._alpha_history):
+            if t_old <= t - self.config.speed_baseline_s + _SPEED_EPS_S:
+                return t_old, alpha_old
+        return self._prev_t, self._prev_alpha
 
     def _gaze_angles(self, obs: Observation, left_on: bool, right_on: bool) -> list[float]:
         """alpha_i (rad) per POI; inf for a hand POI that eq. (3) gates off."""

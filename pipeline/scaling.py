@@ -55,26 +55,28 @@ class FeatureScaling:
         return cls(**maxima)
 
     @classmethod
-    def fit_episodes(cls, episodes: Iterable[tuple[np.ndarray, np.ndarray, np.ndarray]]) -> FeatureScaling:
-        """Fit from raw per-frame values of whole episodes: ``(t_s, d_m, alpha_rad)`` each.
+    def fit_episodes(cls, episodes: Iterable[tuple[np.ndarray, ...]]) -> FeatureScaling:
+        """Fit from raw per-frame values of whole episodes: ``(t_s, d_m, alpha_rad, d_dot_mps)``
+        each (``FrameFeatures.t``, ``.d_m``, ``.alpha_rad``, ``.d_dot_mps``).
 
-        ``d_m`` is the frame's smallest hand-to-active-sensor distance and ``alpha_rad`` its
-        smallest ungated gaze angle (``FrameFeatures.d_m`` / ``.alpha_rad``; inf when the frame
-        has none). The speeds are backward differences between consecutive frames where both
-        have a value, so a gating jump (no touch -> touch) does not count as motion.
+        ``d_m`` is the frame's smallest hand-to-active-sensor distance (inf when it has none),
+        ``d_dot_mps`` its hand speed, and ``alpha_rad`` its smallest gaze angle. The gaze speed
+        is the backward difference between consecutive frames where both have an angle. An
+        episode given as ``(t_s, d_m, alpha_rad)`` takes its hand speeds the same way from d_m,
+        between consecutive frames that both have a touch.
         """
         d_all, a_all, dd_all, da_all = [], [], [], []
-        for t, d, a in episodes:
-            t, d, a = (np.asarray(x, dtype=float).reshape(-1) for x in (t, d, a))
-            if not (t.size == d.size == a.size):
-                raise InputError("fit_episodes: t, d_m and alpha_rad must have the same length")
+        for episode in episodes:
+            t, d, a, *speed = (np.asarray(x, dtype=float).reshape(-1) for x in episode)
+            if not (t.size == d.size == a.size) or (speed and speed[0].size != t.size):
+                raise InputError("fit_episodes: t, d_m, alpha_rad (and d_dot_mps) must have the same length")
             dt = np.diff(t)
             if np.any(dt <= 0):
                 raise InputError("fit_episodes: time stamps must increase within an episode")
             d_all.append(d)
             a_all.append(a)
             with np.errstate(invalid="ignore"):
-                dd_all.append(np.abs(np.diff(d)) / dt)
+                dd_all.append(speed[0] if speed else np.abs(np.diff(d)) / dt)
                 da_all.append(np.abs(np.diff(a)) / dt)
         if not d_all:
             raise InputError("fit_episodes: no episodes")

@@ -83,11 +83,14 @@ class SkeletonCheck:
     at least ``min_fraction_in_range`` of them are within their range. A fraction, not "all",
     because one occluded wrist lifted onto the robot's surface (the paper's 0.64 m jump) must not
     make the real user vanish; OpenPose's spurious small skeletons fail on nearly every limb.
+    Half, not more: seen from above, a hand on the robot's arm often has its elbow's pixel on the
+    upper arm in front of it, so the elbow is lifted and both limbs through it read wrong (at
+    0.7, users guiding the arm vanished in 10 % of their intended frames in the random episodes).
     """
 
     limbs: tuple[tuple[str, str, str, float, float], ...] = ADULT_LIMBS
     min_measured_limbs: int = 3
-    min_fraction_in_range: float = 0.7
+    min_fraction_in_range: float = 0.5
     # Only limbs whose two keypoints the estimator is confident about are measured: a guessed
     # (occluded) keypoint lifted through the depth lands on whatever is in front of it (the
     # table, the robot), which says nothing about the person's size.

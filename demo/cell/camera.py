@@ -26,14 +26,17 @@ MAX_WIDTH_PX, MAX_HEIGHT_PX = 1280, 720
 
 @dataclass(frozen=True)
 class CameraConfig:
-    width_px: int = 320
+    # The D435's 424 x 240 colour mode: its 69 x 42 degree field of view (a 4:3 image would
+    # cut it to 54 degrees across and lose the hands of a person beside the robot's arms).
+    width_px: int = 424
     height_px: int = 240
     fov_y_deg: float = 42.0  # D435 colour, vertical
     near_m: float = 0.1
     far_m: float = 6.0
-    # 0.85 m above Baxter's head (head pan joint at 1.61 m), looking down at the user's side.
+    # 0.85 m above Baxter's head (head pan joint at 1.61 m), looking down at the user's side,
+    # aimed between the two arms' work zones (both arms are guided in the random episodes).
     position_m: tuple[float, float, float] = (0.06, 0.0, 2.46)
-    target_m: tuple[float, float, float] = (1.2, -0.5, 1.1)
+    target_m: tuple[float, float, float] = (1.2, -0.2, 1.1)
     use_egl: bool = False
 
     def __post_init__(self) -> None:

@@ -34,7 +34,7 @@ class WorldConfig:
     physics_hz: float = 1000.0
     touch_period_s: float = 0.4  # per arm, the real MPR121 boards' rate
     sensing_distance_m: float = 0.005
-    camera_width: int = 320
+    camera_width: int = 424
     camera_height: int = 240
     use_egl: bool = False  # the pipeline camera renders with EGL (else TinyRenderer)
     load_egl: bool = False  # load the EGL plugin for the video (it then renders every camera: see

@@ -165,11 +165,12 @@ def record_episode(spec: EpisodeSpec, physics_hz: float, pipeline_hz: float) -> 
                             time.perf_counter() - start, [str(w.message) for w in caught])
 
 
-def raw_values(recording: EpisodeRecording) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(t, d_m, alpha_rad) per frame: the unscaled d' and alpha' the scaling is fitted on."""
+def raw_values(recording: EpisodeRecording) -> tuple[np.ndarray, ...]:
+    """(t, d_m, alpha_rad, d_dot_mps) per frame: the unscaled d', alpha' and d_dot' the scaling
+    is fitted on."""
     extractor = FeatureExtractor(FeatureScaling(), FeatureConfig(compute_full=False))
     rows = [extractor.update(obs) for obs in recording.observations]
-    return (np.array([f.t for f in rows]), np.array([f.d_m for f in rows]), np.array([f.alpha_rad for f in rows]))
+    return tuple(np.array([getattr(f, name) for f in rows]) for name in ("t", "d_m", "alpha_rad", "d_dot_mps"))
 
 
 def fit_scaling(recordings: list[EpisodeRecording]) -> FeatureScaling:

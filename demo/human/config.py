@@ -23,6 +23,7 @@ class HumanConfig:
     grasp_reach_warn_m: float = 0.08     # a grasp farther than this from the palm is suspicious
     reach_miss_m: float = 0.005          # a reach or grasp this far off its pad is recorded (the pads' range)
     reach_settle_s: float = 0.2          # ... the reach judged this long after its end, the arm settled
+    reach_approach_m: float = 0.08       # a reach onto the robot comes in along the surface's normal for this long
     step_in_margin_m: float = 0.03       # stepping closer for a reach leaves the arm this much slack
     step_in_speed_m_s: float = 0.3
     max_step_in_m: float = 0.4

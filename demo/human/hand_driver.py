@@ -154,13 +154,20 @@ class HandDriver:
         return PalmAim(self._free.palm + progress * (goal - self._free.palm), None, hint)
 
     def _aim_reach(self, t: float, dt: float) -> PalmAim:
+        """Toward the target; onto a robot link, the last ``reach_approach_m`` along the
+        surface's normal, as a hand lands on a surface: a straight line from the start would
+        sweep the forearm across whatever lies beside the pad (the other arm's gripper, on a
+        reach across the body) and stall there."""
         reach, start = self.action, self._start
-        if self.anchor is not None:
-            goal, normal = self.surface.world_pose(self.anchor)
-        else:
-            goal, normal = self.targets.position(reach.target) + np.asarray(reach.jitter), None
         progress = min_jerk((t - start.t) / reach.duration)
-        return PalmAim(start.palm + progress * (goal - start.palm), normal)
+        if self.anchor is None:
+            goal = self.targets.position(reach.target) + np.asarray(reach.jitter)
+            return PalmAim(start.palm + progress * (goal - start.palm))
+        goal, normal = self.surface.world_pose(self.anchor)
+        approach = self.config.reach_approach_m
+        if float(np.linalg.norm(goal - start.palm)) <= 2 * approach:
+            return PalmAim(start.palm + progress * (goal - start.palm), normal)
+        return PalmAim(along_polyline(np.vstack([start.palm, goal + approach * normal, goal]), progress), normal)
 
     def _aim_hold(self, t: float, dt: float) -> PalmAim:
         if self.grasp is None:

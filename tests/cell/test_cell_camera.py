@@ -26,11 +26,13 @@ def world():
 
 def test_frame_layout_and_field_of_view(world):
     f = world.frame
-    assert f.rgb.shape == (240, 320, 3) and f.rgb.dtype == np.uint8
-    assert f.depth_m.shape == (240, 320) and f.depth_m.dtype == np.float32
-    assert f.seg_body.shape == f.seg_link.shape == (240, 320)
-    fy = world.camera.K[1, 1]
+    assert f.rgb.shape == (240, 424, 3) and f.rgb.dtype == np.uint8
+    assert f.depth_m.shape == (240, 424) and f.depth_m.dtype == np.float32
+    assert f.seg_body.shape == f.seg_link.shape == (240, 424)
+    fx, fy = world.camera.K[0, 0], world.camera.K[1, 1]
+    # the D435's 424 x 240 mode: its full 69 x 42 degrees
     assert math.degrees(2 * math.atan(120 / fy)) == pytest.approx(42.0)
+    assert math.degrees(2 * math.atan(212 / fx)) == pytest.approx(69.0, abs=1.0)
     # 16:9 keeps the D435's 69 x 42 degrees.
     wide = CameraConfig(width_px=1280, height_px=720)
     assert math.degrees(2 * math.atan(640 / ((360) / math.tan(math.radians(wide.fov_y_deg / 2))))) == \
@@ -47,22 +49,21 @@ def test_segmentation_sees_robot_workpiece_and_user_side(world):
     assert world.robot.link_index("right_tool") in robot_links
 
 
-def test_deprojected_box_corner_is_within_1cm(world):
-    # At 640 x 480 a pixel spans ~3 mm on the box. Take the box pixel nearest to where the top
-    # corner closest to the camera should appear, and deproject it with its rendered depth.
+def test_deprojected_box_top_is_within_1cm(world):
+    # At 640 x 480 a pixel spans ~3 mm on the box. The pixel where the top face's centre should
+    # appear, deprojected with its rendered depth, lands where that pixel's ray meets the face.
     camera = OverheadCamera(world.client, CameraConfig(width_px=640, height_px=480))
     frame = camera.render()
     top = BOX_CENTER + np.array([0, 0, BOX_HALF[2]])
-    corners = np.array([top + np.array([sx * BOX_HALF[0], sy * BOX_HALF[1], 0])
-                        for sx in (-1, 1) for sy in (-1, 1)])
-    corner = corners[np.argmin(np.linalg.norm(corners - camera.T_world_camera[:3, 3], axis=1))]
-    uv_corner = camera.project(corner[None])[0][0]
-    rows, cols = np.nonzero(frame.seg_body == world.box_id)
-    nearest = np.argmin(np.hypot(cols - uv_corner[0], rows - uv_corner[1]))
-    pixel = np.array([cols[nearest], rows[nearest]], dtype=float)
-    assert np.linalg.norm(pixel - uv_corner) < 2.0  # the corner is where K and the pose say
-    estimate = camera.deproject(pixel[None], frame.depth_m[rows[nearest], cols[nearest]][None])[0]
-    assert np.linalg.norm(estimate - corner) < 0.01
+    uv = np.rint(camera.project(top[None])[0][0])
+    col, row = int(uv[0]), int(uv[1])
+    assert frame.seg_body[row, col] == world.box_id  # the top is where K and the pose say
+    estimate = camera.deproject(uv[None], frame.depth_m[row, col][None])[0]
+    origin = camera.T_world_camera[:3, 3]
+    along = camera.deproject(uv[None], np.array([1.0]))[0] - origin  # the pixel's ray, depth 1 m
+    truth = origin + along * (top[2] - origin[2]) / along[2]
+    assert abs(truth[0] - top[0]) < BOX_HALF[0] and abs(truth[1] - top[1]) < BOX_HALF[1]
+    assert np.linalg.norm(estimate - truth) < 0.01
 
 
 def test_every_box_pixel_deprojects_onto_the_box_surface(world):

@@ -83,6 +83,29 @@ def test_speeds_use_the_real_time_between_frames():
         assert f.alpha_dot == pytest.approx(min(1.0, (ALPHA_LEFT - 0.25) * math.pi / (dt * math.pi)))
 
 
+def test_speeds_span_the_baseline_so_a_fast_pipeline_reads_the_same_motion():
+    # The gaze jitters between two directions every 0.1 s frame while the left hand comes in at
+    # a steady 0.5 m/s: at 10 Hz the speeds are taken 0.2 s back, where the gaze was the same.
+    def run(period, baseline):
+        extractor = FeatureExtractor(SCALING, FeatureConfig(speed_baseline_s=baseline))
+        out = []
+        for k in range(7):
+            left = LEFT + np.array([0.0, 0.0, 0.5 - 0.5 * period * k])  # 0.75 m -> closer
+            gaze = GAZE if k % 2 == 0 else (200.0, 110.0)
+            out.append(extractor.update(frame(period * k, [0], left=left, gaze=gaze)))
+        return out
+    fast = run(0.1, 0.2)
+    assert all(f.alpha_dot == 0.0 for f in fast[2:])  # two frames back: the same gaze
+    assert [f.d_dot_mps for f in fast[2:]] == pytest.approx([0.5] * 5)
+    assert fast[1].d_dot_mps == pytest.approx(0.5)  # nothing 0.2 s back yet: the last frame
+    one_frame = run(0.1, 0.0)  # the plain backward difference: jitter reads as gaze motion
+    assert all(f.alpha_dot > 0.1 for f in one_frame[1:])
+    slow = run(0.25, 0.2)  # at 4 Hz the baseline is the previous frame
+    assert [f.alpha_dot for f in slow[1:]] == pytest.approx([f.alpha_dot for f in run(0.25, 0.0)[1:]])
+    with pytest.raises(ValueError, match="speed_baseline_s"):
+        FeatureConfig(speed_baseline_s=-0.1)
+
+
 def test_a_lost_frame_does_not_cost_the_next_one():
     moved = np.array([0.0, 0.0, 0.5])  # left hand to s0: 0.25 m -> 0.5 m, d' 0.125 -> 0.25
     first, lost, after = features(frame(0.0, [0]), frame(0.25, [0], left=np.full(3, np.nan)),
@@ -92,11 +115,28 @@ def test_a_lost_frame_does_not_cost_the_next_one():
     assert after.valid and after.d_dot == pytest.approx(0.5)
 
 
-def test_first_frame_has_zero_speed_and_gating_jump_saturates():
-    first, second = features(frame(0.0), frame(0.5, [0]))
+def test_first_frame_has_zero_speed_and_a_touch_starts_at_the_hands_own_speed():
+    first, still, release = features(frame(0.0), frame(0.5, [0]), frame(1.0))
     assert first.d_dot == 0.0 and first.alpha_dot == 0.0
-    # d' 1 -> 0.125 in 0.5 s: 0.875 * 2 / 0.5 = 3.5, clipped to 1.
-    assert second.d_dot == 1.0
+    # d' jumps 1 -> 0.125 as the pad starts reading, but the hand has not moved: the paper's
+    # data has no speed jump where touches start or end.
+    assert still.d == pytest.approx(0.125) and still.d_dot == 0.0 and still.d_dot_mps == 0.0
+    assert release.d == 1.0 and release.d_dot == 0.0
+    # a hand arriving: left to s0 0.5 m -> 0.25 m in 0.5 s (the pad not yet active before)
+    away = LEFT + np.array([0.0, 0.0, 0.25])
+    _, arriving = features(frame(0.0, left=away), frame(0.5, [0]))
+    assert arriving.d_dot_mps == pytest.approx(0.5) and arriving.d_dot == pytest.approx(0.5)
+
+
+def test_the_hand_speed_follows_the_pair_that_gives_d():
+    # right hand holds s1 (0.5 m) while the left one comes to s0: d' passes from the right
+    # hand's pair to the left's; each pair's speed is its own, not the jump of d' between them
+    right_only = frame(0.0, [0, 1], left=np.array([0.0, 0.0, 0.75]))  # left to s0: 0.75 m
+    both = frame(0.5, [0, 1], left=np.array([0.0, 0.0, 0.625]))        # 0.625 m: still the right's d'
+    closer = frame(1.0, [0, 1])                                         # 0.25 m: now the left's
+    a, b, c = features(right_only, both, closer)
+    assert a.d_m == pytest.approx(0.5) and b.d_m == pytest.approx(0.5) and b.d_dot_mps == 0.0
+    assert c.d_m == pytest.approx(0.25) and c.d_dot_mps == pytest.approx(0.75)  # 0.375 m in 0.5 s
 
 
 def test_values_beyond_the_training_maxima_are_clipped():
@@ -184,7 +224,8 @@ def test_offline_scaling_gives_what_the_extractor_gives():
                                   right=RIGHT + rng.normal(0, 0.2, 3), gaze=(200.0, 100.0 + rng.normal(0, 80))))
     online = features(*observations)
     offline = reduced_from_raw([f.t for f in online], [f.gamma for f in online],
-                               [f.d_m for f in online], [f.alpha_rad for f in online], SCALING)
+                               [f.d_m for f in online], [f.alpha_rad for f in online], SCALING,
+                               [f.d_dot_mps for f in online])
     np.testing.assert_array_equal(offline, np.array([f.reduced for f in online]))
 
 

@@ -59,6 +59,17 @@ def test_one_occluded_wrist_lifted_onto_the_robot_keeps_the_user():
     assert is_plausible(jumped)
 
 
+def test_an_elbow_lifted_onto_the_upper_arm_keeps_a_user_seen_from_above():
+    # The elbow's pixel shows the upper arm in front of it: the point lands 0.3 m nearer the
+    # camera, so both limbs through the elbow read wrong (4 of the 6 measured limbs right).
+    lifted = skeleton(detected=UPPER_BODY[:8], moved={"right_elbow": (-0.1, 0.0, 0.28)})
+    lengths = limb_lengths(lifted)
+    assert lengths["right_upper_arm"] < 0.18 and lengths["right_forearm"] > 0.45
+    assert is_plausible(lifted)
+    # ... but half a skeleton of centimetre limbs is no person
+    assert not is_plausible(skeleton(scale=0.3, detected=UPPER_BODY))
+
+
 def test_too_few_keypoints_is_not_a_person():
     assert not is_plausible(skeleton(detected=("neck", "mid_hip", "nose")))
 
