@@ -1,6 +1,7 @@
 """The committed results page (docs/safety.md) from a sweep folder's summary.json and report.png.
 
     python benchmarks/safety_page.py SWEEP_DIR [MORE_SWEEP_DIRS ...] [--out docs/safety.md] [--command "..."]
+        [--notes NOTES.md]
 
 Several folders (say 60 episodes without faults, then 20 per fault) give one page, each its own
 part with its own goals.
@@ -38,7 +39,7 @@ def _latency(block: dict) -> str:
     return f"median {median}, p95 {p95} ({block['events']} events, {block['missed']} missed)"
 
 
-def page(summaries: list[dict], command: str) -> str:
+def page(summaries: list[dict], command: str, notes: str = "") -> str:
     s = summaries[0]["settings"]
     out = ["# The safety stop measured: paired sweeps with and without sensor faults", "",
            "Made with:", "", "```bash", command, "```", "",
@@ -51,6 +52,8 @@ def page(summaries: list[dict], command: str) -> str:
            "intentional; *peak force*, the largest person-robot contact force, by body region, against "
            "ISO/TS 15066's transient limits (twice its quasi-static values; the table is in "
            "`demo/sweep/contact.py`).", "", "![report](safety_report.png)", ""]
+    if notes:
+        out += [notes.strip(), ""]
     for summary in summaries:
         out += _part(summary)
     return "\n".join(out) + "\n"
@@ -66,6 +69,8 @@ def _part(summary: dict) -> list[str]:
         c1, c2 = fault["case1"], fault["case2"]
         for key, title in METRICS:
             out.append(f"| {title} | {_mean(c1.get(key))} | {_mean(c2.get(key))} |")
+        share = lambda b: "--" if b.get("false_stop_fraction") is None else f"{100 * b['false_stop_fraction']:.0f} %"  # noqa: E731
+        out.append(f"| false stops, share of the intentional time | {share(c1)} | {share(c2)} |")
         rate = lambda b: "--" if not b else f"{100 * b['rate']:.0f} % [{100 * b['ci95'][0]:.0f}, {100 * b['ci95'][1]:.0f}]"  # noqa: E731
         out.append(f"| tool hits the workpiece | {rate(c1.get('tool_workpiece_contact'))} | "
                    f"{rate(c2.get('tool_workpiece_contact'))} |")
@@ -87,9 +92,10 @@ def main(argv=None) -> int:
     parser.add_argument("sweep_dirs", type=Path, nargs="+")
     parser.add_argument("--out", type=Path, default=Path("docs/safety.md"))
     parser.add_argument("--command", default="phri-demo sweep ...")
+    parser.add_argument("--notes", type=Path, help="markdown put after the definitions (what the figures say)")
     args = parser.parse_args(argv)
     summaries = [json.loads((d / "summary.json").read_text()) for d in args.sweep_dirs]
-    text = page(summaries, args.command)
+    text = page(summaries, args.command, args.notes.read_text() if args.notes else "")
     args.out.write_text(text)
     report = args.sweep_dirs[-1] / "report.png"  # the one with every fault
     if report.is_file():

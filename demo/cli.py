@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import signal
 import sys
 
 from demo.runs.pool import Interrupted
@@ -40,6 +41,13 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _stop_like_ctrl_c(signum, frame):
+    # SIGTERM takes the path Ctrl-C takes: joblib then ends its worker processes (on SIGTERM's
+    # default action they outlived the parent and went on simulating) and the sweep writes its
+    # summary of what finished. `run` and `compare` install their own handler while they run.
+    raise KeyboardInterrupt
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if not argv:
@@ -50,6 +58,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return 2
     module = importlib.import_module(f"demo.commands.{args.command}")
+    previous = signal.signal(signal.SIGTERM, _stop_like_ctrl_c)
     try:
         return int(module.run(args) or 0)
     except USER_ERRORS as exc:  # the user's mistakes: one clear line; anything else is a bug and keeps its traceback
@@ -58,6 +67,11 @@ def main(argv: list[str] | None = None) -> int:
     except Interrupted as stop:
         print(f"phri-demo {args.command}: stopped by {stop.signal_name}; what finished is written", file=sys.stderr)
         return stop.exit_code
+    except KeyboardInterrupt:
+        print(f"phri-demo {args.command}: stopped; what finished is kept (run it again to go on)", file=sys.stderr)
+        return 130
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

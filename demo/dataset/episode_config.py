@@ -113,6 +113,11 @@ class DistractedKind:
     away_after_s: Range = (0.8, 3.0)  # the eyes leave this long after the grasp
     back_share: float = 0.6  # attention comes back while still holding (else the hand lets go)
     hold_after_back_s: Range = (0.8, 2.5)  # holding on once attention is back
+    # A share of the distractions on the tool's (right) arm push the tool toward the workpiece
+    # while the eyes are away, as in the paper's Case 1 / Case 2 demonstration: what the safety
+    # stop is for. 0 in the training data (its episodes stay as they were); the sweep sets it.
+    toward_workpiece_share: float = 0.0
+    toward_workpiece_speed_mps: Range = (0.04, 0.08)
 
 
 @dataclass(frozen=True)

@@ -46,13 +46,18 @@ def distracted(tl: Timeline) -> None:
         tl.glances(t_grasp, t_away, watching)
         t_end = t_away + away
         detail = f", watching {watching}, {method} {args[0]} for {away:.1f} s"
+        toward = None
+        # drawn only when asked for, so that episodes without it keep every later draw
+        if c.toward_workpiece_share > 0 and link.startswith("right_") and tl.rng.random() < c.toward_workpiece_share:
+            toward = (t_away, t_end, round(tl.u(c.toward_workpiece_speed_mps), 4))
+            detail += ", pushing the tool toward the workpiece"
         if tl.rng.random() < c.back_share:  # attention comes back while still holding
             t_end += tl.u(c.hold_after_back_s)
             again = tl.task_target(link)
             tl.call(t_away + away, "look_at", again)
             tl.glances(t_away + away, t_end, again)
-            return Hold(t_end, detail + ", then back")
-        return Hold(t_end, detail + ", lets go")
+            return Hold(t_end, detail + ", then back", toward_workpiece=toward)
+        return Hold(t_end, detail + ", lets go", toward_workpiece=toward)
 
     tl.hold_link("distracted", tl.watch_task, hold)
 

@@ -60,6 +60,8 @@ class Hold:
     end_s: float
     detail: str
     also_release: tuple[tuple[str, float], ...] = ()
+    # (t0, t1, speed m/s): the hand pushes the tool toward the workpiece then, not at random
+    toward_workpiece: tuple[float, float, float] | None = None
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -265,7 +267,13 @@ class Timeline:
         attending = attend(link)
         t_grasp = self.reach_and_grasp(hand, link)
         held = hold(hand, link, t_grasp, attending)
-        self.pushes(hand, t_grasp + holding.push_after_grasp_s, held.end_s)
+        if held.toward_workpiece is None:
+            self.pushes(hand, t_grasp + holding.push_after_grasp_s, held.end_s)
+        else:
+            t0, t1, speed = held.toward_workpiece
+            self.pushes(hand, t_grasp + holding.push_after_grasp_s, t0)
+            self.call(t0, "guide", hand, toward="workpiece", speed=speed, duration=round(t1 - t0, 4))
+            self.pushes(hand, t1, held.end_s)
         self.call(held.end_s, "release", hand, duration=round(self.u(holding.release_s), 3))
         for other, duration in held.also_release:
             self.call(held.end_s, "release", other, duration=duration)

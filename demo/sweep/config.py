@@ -118,8 +118,10 @@ class SweepConfig:
     @property
     def settings(self) -> dict:
         """What rows of one sweep folder must share (written to DIR/sweep.json)."""
+        from demo.sweep.episodes import TOWARD_WORKPIECE_SHARE
+
         return {"seed": self.seed, "seconds": self.seconds, "physics_hz": self.physics_hz,
-                "pipeline_hz": self.pipeline_hz, "video": False}
+                "pipeline_hz": self.pipeline_hz, "video": False, "toward_workpiece_share": TOWARD_WORKPIECE_SHARE}
 
 
 def min_seconds() -> float:

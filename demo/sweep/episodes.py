@@ -2,7 +2,8 @@
 
 Episode i of ``--seed S`` is drawn as the dataset generator draws its training episodes
 (:func:`demo.dataset.planner.plan_episode`: a body build, where the person stands, a few
-interactions with their timing and distraction onsets), from the SeedSequence
+interactions with their timing and distraction onsets), but for half the distractions on the
+tool's arm pushing the tool toward the workpiece (``TOWARD_WORKPIECE_SHARE``), from the SeedSequence
 ``(SWEEP_TAG, S)`` / ``(i, ...)``: ``SWEEP_TAG`` keeps these people apart from the training
 episodes of the same seed (the robot's default model is trained on ``--seed 0``'s). It does not
 depend on how many episodes or faults the sweep has, so a sweep can grow and keep its rows.
@@ -20,10 +21,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from demo.dataset.episode_config import DistractedKind
 from demo.dataset.planner import EpisodeConfig, EpisodePlan, plan_episode
 
 SWEEP_TAG = 0x53574550  # "SWEP"
 WINDOW_LENGTH_S = (1.5, 4.0)
+# Half the distractions on the tool's arm push the tool toward the workpiece while the eyes
+# are away: without them no random episode ever hit the workpiece, in either case, and the
+# sweep could not say how often the safety stop prevents it.
+TOWARD_WORKPIECE_SHARE = 0.5
+
+
+def episode_config(seconds: float) -> EpisodeConfig:
+    """The training episodes' draws, with pushes toward the workpiece during distractions."""
+    return EpisodeConfig(duration_s=float(seconds), distracted=DistractedKind(toward_workpiece_share=TOWARD_WORKPIECE_SHARE))
 
 
 @dataclass(frozen=True)
@@ -43,7 +54,7 @@ def _sequence(seed: int, *key: int) -> np.random.SeedSequence:
 
 def draw_episode(seed: int, index: int, seconds: float) -> SweepEpisode:
     case_seed = int(_sequence(seed, index, 0).generate_state(1)[0])
-    plan = plan_episode(np.random.default_rng(_sequence(seed, index, 1)), EpisodeConfig(duration_s=float(seconds)))
+    plan = plan_episode(np.random.default_rng(_sequence(seed, index, 1)), episode_config(seconds))
     return SweepEpisode(index, case_seed, plan)
 
 

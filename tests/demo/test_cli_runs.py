@@ -127,6 +127,35 @@ def test_compare_stops_its_workers_on_a_signal_and_exits_with_one_line(tmp_path,
     assert not [w for w in workers if _alive(w)]  # no orphan keeps writing into --out
 
 
+@pytest.mark.parametrize("command", [
+    ["dataset", "--episodes", "6", "--seconds", "20", "--jobs", "2", "--out", "{out}/data.csv"],
+    ["sweep", "--episodes", "6", "--faults", "none", "--jobs", "2", "--out", "{out}/sweep"],
+])
+def test_sigterm_stops_the_joblib_workers_of_dataset_and_sweep(tmp_path, command):
+    # SIGTERM's default action killed the parent alone: its loky workers went on simulating
+    out = tmp_path / "out"
+    out.mkdir()
+    argv = [a.replace("{out}", str(out)) for a in command]
+    proc = subprocess.Popen([sys.executable, "-m", "demo.cli", *argv], cwd=REPO, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    workers: list[int] = []
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and len(workers) < 2:
+        workers = _children(proc.pid)
+        time.sleep(0.2)
+    time.sleep(3.0)  # the workers are simulating
+    workers = _children(proc.pid) or workers
+    assert len(workers) >= 2, f"{command[0]} started no workers"
+    proc.send_signal(signal.SIGTERM)
+    said, err = proc.communicate(timeout=30)
+    assert proc.returncode == 130 and "Traceback" not in err, err[-2000:]
+    assert "stopped" in err or "interrupted" in said  # the sweep writes its summary and says so
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline and [w for w in workers if _alive(w)]:
+        time.sleep(0.2)
+    assert not [w for w in workers if _alive(w)]
+
+
 def test_workers_end_themselves_when_compare_is_killed(tmp_path):
     out = tmp_path / "out"
     proc = subprocess.Popen([sys.executable, "-m", "demo.cli", "compare", "--no-video", "--out", str(out),

@@ -107,3 +107,28 @@ def test_peak_force_hook_sums_contacts_per_link_and_adds_the_grasp_springs(monke
     hook(world)
     assert hook.peaks == {"forearm_wrist": 55.0, "chest": 60.0, "abdomen": 70.0, "hand": 60.0}
     assert hook.bump_peaks == {"abdomen": 70.0}
+
+
+def test_some_distractions_push_the_tool_toward_the_workpiece_and_nothing_else_then():
+    from demo.dataset.planner import EpisodeConfig, plan_episode
+    from demo.script import Guide
+
+    toward = []
+    for i in range(40):
+        episode = draw_episode(0, i, 20.0)
+        script = episode.plan.script(0)
+        for segment in episode.plan.segments:
+            if "toward the workpiece" not in segment.detail:
+                continue
+            assert segment.kind == "distracted" and "right_" in segment.detail  # the tool's arm
+            pushes = [a for a in script.actions if isinstance(a, Guide) and a.toward == "workpiece"]
+            assert pushes
+            for push in pushes:  # the push runs while the eyes are away: unintentional throughout
+                assert not script.intent(push.t + 0.01) and not script.intent(push.t + push.duration - 0.01)
+                assert script.action_at(push.hand, push.t + push.duration / 2) is push  # no random leg over it
+            toward.append(i)
+    assert len(set(toward)) >= 5
+    # the training episodes have none, and draw as before (the dataset's byte test pins them)
+    rng = np.random.default_rng(3)
+    plain = plan_episode(rng, EpisodeConfig(duration_s=20.0))
+    assert not any("toward the workpiece" in s.detail for s in plain.segments)
