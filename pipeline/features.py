@@ -192,9 +192,9 @@ def reduced_from_raw(t_s, gamma, d_m, alpha_rad, scaling: FeatureScaling, d_dot_
     d_dot = scale_to_unit(dd_raw, scaling.d_dot_max_mps)
     baseline = FeatureConfig().speed_baseline_s if speed_baseline_s is None else speed_baseline_s
     # each frame against the newest one at least the baseline older, else the one before it
+    before = np.arange(t.size) - 1
     ref = np.searchsorted(t, t - baseline + _SPEED_EPS_S, side="right") - 1
-    ref = np.minimum(ref, np.arange(t.size) - 1)
-    ref[1:] = np.where(ref[1:] < 0, np.arange(t.size)[1:] - 1, ref[1:])
+    ref = np.where(ref < 0, before, np.minimum(ref, before))
     a_dot = np.zeros_like(a)
     a_dot[1:] = backward_speed(a[1:], a[ref[1:]], t[1:] - t[ref[1:]], scaling.alpha_max_rad,
                                scaling.alpha_dot_max_radps)
@@ -226,7 +226,7 @@ class FeatureExtractor:
     def reset(self) -> None:
         self._last_t: float | None = None  # the previous frame, for the time check
         self._prev_t: float | None = None  # the last frame with d' and alpha' known, for speeds
-        self._prev_d = self._prev_alpha = math.nan
+        self._prev_alpha = math.nan
         self._prev_d_full = self._prev_alpha_full = None
         self._n_sensors: int | None = None
         # every (hand, sensor) distance when last measured, and when: for the hand speed
@@ -295,7 +295,7 @@ class FeatureExtractor:
         if cfg.compute_full:
             full = self._full_vector(touched, touch_known, used, dist_m, np.array(angles), dt)
         if math.isfinite(d) and math.isfinite(alpha):
-            self._prev_t, self._prev_d, self._prev_alpha = t, d, alpha
+            self._prev_t, self._prev_alpha = t, alpha
             self._alpha_history.append((t, alpha))
             if full is not None:
                 self._prev_d_full, self._prev_alpha_full = self._d_full, self._alpha_full

@@ -129,13 +129,16 @@ class SpuriousSkeletons(Fault):
     def apply(self, reading, t, rng):
         if not self.active(t):
             return reading
+        from demo.cell.camera import CameraConfig
         from pipeline.skeleton import Skeleton
 
+        camera = CameraConfig()  # ghosts anywhere in the default image
         ghosts = []
         for _ in range(self.count):
             centre = rng.uniform((0.2, -1.0, 0.8), (1.4, 0.6, 1.6))
             points = centre + rng.normal(0.0, 0.02, (25, 3))
-            pixels = rng.uniform((0.0, 0.0), (424.0, 240.0)) + rng.normal(0.0, 4.0, (25, 2))
+            pixels = (rng.uniform((0.0, 0.0), (float(camera.width_px), float(camera.height_px)))
+                      + rng.normal(0.0, 4.0, (25, 2)))
             ghosts.append(Skeleton(pixels, points, rng.uniform(0.1, 0.5, 25)))
         return reading.with_value(list(reading.value) + ghosts)
 
