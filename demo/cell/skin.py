@@ -1,7 +1,12 @@
 """The tactile skin: 46 binary capacitive pads, refreshed per arm like the real MPR121 boards.
 
 A pad reads 1 while any body that is not the robot lies within ``sensing_distance_m`` of it
-(a capacitive pad fires just before contact). Each arm's 23 values are read every
+(a capacitive pad fires just before contact). A person's body parts other than the hands fire
+it from ``body_sensing_distance_m``: a capacitive pad responds to the capacitance it couples,
+which grows with the area in front of it, and a torso or an upper arm pressed on the link beside
+a 3 cm pad couples far more than a fingertip does (register a person with :meth:`add_person`;
+a fingertip-sized range alone left 99 % of body bumps unfelt, the bodies landing 2-4 cm from the
+nearest pad). Each arm's 23 values are read every
 ``period_s`` (0.4 s on the real robot), the left arm half a period after the right one, and
 held in between; ``period_s = 0`` reads every step. Distances are only computed at the reading
 instants, so the skin costs nearly nothing between them.
@@ -24,6 +29,7 @@ IDLE_RGBA = (0.10, 0.30, 0.85, 1.0)
 class TouchSkinConfig:
     period_s: float = 0.4
     sensing_distance_m: float = 0.005
+    body_sensing_distance_m: float = 0.03  # a person's arms, torso and hips (not the hands)
     stagger: bool = True  # left arm read half a period after the right one
     recolour_pads: bool = True  # draw active pads red (for videos); costs a call per change
 
@@ -32,6 +38,8 @@ class TouchSkinConfig:
             raise ValueError(f"TouchSkinConfig.period_s must be >= 0, got {self.period_s}")
         if self.sensing_distance_m < 0:
             raise ValueError(f"TouchSkinConfig.sensing_distance_m must be >= 0, got {self.sensing_distance_m}")
+        if self.body_sensing_distance_m < 0:
+            raise ValueError(f"TouchSkinConfig.body_sensing_distance_m must be >= 0, got {self.body_sensing_distance_m}")
 
 
 class TouchSkin:
@@ -53,6 +61,7 @@ class TouchSkin:
         self._held = np.zeros(N_SENSORS)
         self._forced: dict[int, float] = {}
         self._drawn = np.zeros(N_SENSORS)
+        self._hand_links: dict[int, frozenset[int]] = {}  # person body -> its hand links
         self.last_refresh_t = {s: -np.inf for s in ARM_SIDES}
         self._next_refresh_t = self._first_refresh_times()
 
@@ -68,16 +77,25 @@ class TouchSkin:
         """(46, 3) world positions of the pads (forward kinematics, current step)."""
         return self.robot.link_positions(self.link_indices)
 
+    def add_person(self, body_id: int, hand_links) -> None:
+        """Feel ``body_id`` as a person: its links other than ``hand_links`` from
+        ``body_sensing_distance_m``, its hands from ``sensing_distance_m``."""
+        self._hand_links[int(body_id)] = frozenset(int(i) for i in hand_links)
+
     def sense_now(self, rows=None) -> np.ndarray:
         """Ground truth now (no refresh schedule, no forcing): 1 where a foreign body is in range."""
         rows = np.arange(N_SENSORS) if rows is None else np.asarray(rows, dtype=int)
+        c = self.config
         near_links: set[int] = set()
         for body in self._foreign_bodies():
+            hands = self._hand_links.get(body)
+            reach = c.sensing_distance_m if hands is None else max(c.sensing_distance_m, c.body_sensing_distance_m)
             # One query per body covers every robot link, pads included (their collision mask
             # only keeps them out of the physics, not out of distance queries).
-            for point in p.getClosestPoints(self.robot.body_id, body, self.config.sensing_distance_m,
-                                            physicsClientId=self._client):
-                near_links.add(point[3])
+            for point in p.getClosestPoints(self.robot.body_id, body, reach, physicsClientId=self._client):
+                hand_or_object = hands is None or point[4] in hands
+                if point[8] <= c.sensing_distance_m or not hand_or_object:
+                    near_links.add(point[3])
         return np.array([1.0 if int(self.link_indices[r]) in near_links else 0.0 for r in rows])
 
     def force_state(self, sensor: int | str, value: float | None) -> None:

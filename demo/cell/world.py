@@ -34,6 +34,7 @@ class WorldConfig:
     physics_hz: float = 1000.0
     touch_period_s: float = 0.4  # per arm, the real MPR121 boards' rate
     sensing_distance_m: float = 0.005
+    body_sensing_distance_m: float = 0.03  # a person's body parts other than the hands (see demo.cell.skin)
     camera_width: int = 424
     camera_height: int = 240
     use_egl: bool = False  # the pipeline camera renders with EGL (else TinyRenderer)
@@ -97,7 +98,7 @@ class World:
         self._ready_q = ready_q(self.robot.actuated_joint_names)
         self.robot.reset_q(self._ready_q)
         self.bodies = build_workcell(self.client, cfg.layout)
-        self.skin = TouchSkin(self.robot, TouchSkinConfig(cfg.touch_period_s, cfg.sensing_distance_m,
+        self.skin = TouchSkin(self.robot, TouchSkinConfig(cfg.touch_period_s, cfg.sensing_distance_m, cfg.body_sensing_distance_m,
                                                           recolour_pads=cfg.recolour_pads))
         self.camera = OverheadCamera(self.client, cam_cfg, egl_loaded=cfg.use_egl)
         self.static_layer = self._make_static_layer() if self._static_layer_applies() else None

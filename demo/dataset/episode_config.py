@@ -130,12 +130,14 @@ class BlindKind:
 
 @dataclass(frozen=True)
 class OtherHandKind:
-    """``other_hand``: hold with one hand while watching the other, raised in front of the chest."""
+    """``other_hand``: hold with one hand while watching the other, raised out to the side."""
 
     hold_s: Range = (2.5, 6.0)  # from the grasp to the release
     raise_after_s: Range = (0.0, 1.0)  # the free hand comes up this long after the grasp
-    forward_m: Range = (0.3, 0.45)  # the raised hand in front of the body
-    lateral_m: Range = (0.1, 0.25)  # ...and out to its side
+    forward_m: Range = (0.15, 0.3)  # the raised hand in front of the body...
+    lateral_m: Range = (0.3, 0.45)  # ...and well out to its side, away from the robot: in the overhead image
+    # a hand raised toward the robot lies on the line of sight to the held link, and watching it
+    # looked like watching the task (66 of 141 such touch frames had alpha' < 0.1)
     below_shoulder_m: Range = (0.0, 0.15)  # ...and this far below the shoulders
     raise_s: float = 0.8  # the free hand's reach
     look_after_raise_s: float = 0.4  # the eyes go to it this long after it starts rising

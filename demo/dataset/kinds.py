@@ -85,7 +85,7 @@ def other_hand(tl: Timeline) -> None:
     def hold(hand: str, link: str, t_grasp: float, watching: str) -> Hold:
         other = "left" if hand == "right" else "right"
         t_end = t_grasp + tl.u(c.hold_s)
-        # the free hand comes up in front of the chest (as if holding something) and is watched
+        # the free hand comes up out to the side, away from the robot (as if holding something), and is watched
         t_raise = t_grasp + tl.u(c.raise_after_s)
         side = 1.0 if other == "left" else -1.0
         forward = tl.u(c.forward_m)

@@ -59,6 +59,8 @@ class ScriptedHuman:
         start_xy, start_yaw = starting_pose(script, start_xy, start_yaw)
         self.avatar = Avatar(self.client, build, avatar_config, xy=start_xy, yaw=start_yaw)
         self.avatar.collide_only_with([self.robot.body_id])
+        # the pads feel the body beyond the fingertip range (see demo.cell.skin)
+        world.skin.add_person(self.avatar.body_id, [self.avatar.link_index(f"{h}_hand") for h in HANDS])
         targets = Targets(world.pois, self.robot, self.avatar)
         surface = RobotSurface(self.robot, self.avatar, self.config.palm_gap_m)
         self._coupling = Coupling()

@@ -104,3 +104,20 @@ def test_pads_sense_but_never_make_contact(world):
     pads = set(world.skin.link_indices.tolist())
     assert not [c for c in contacts if c[3] in pads]
     assert world.skin.sense_now()[world.skin.sensor_names.index(name)] == 1
+
+
+@pytest.mark.parametrize("gap_m, as_person, hand, felt", [
+    (0.02, False, False, False),  # an object 2 cm off: only contact-range bodies fire a pad
+    (0.02, True, True, False),    # a person's hand 2 cm off: fingertip range too
+    (0.02, True, False, True),    # a person's arm or torso 2 cm off: it couples enough to fire
+    (0.04, True, False, False),   # ...but not from 4 cm
+    (0.003, True, True, True),    # a hand in contact range fires as before
+])
+def test_a_persons_body_fires_a_pad_from_further_than_a_hand(world, gap_m, as_person, hand, felt):
+    body = _sphere_at_pad(world, "right_upper_forearm_12_sensor", gap_m=gap_m)
+    if as_person:
+        world.skin.add_person(body, [-1] if hand else [])  # the sphere is the body's base link (-1)
+    assert world.skin.config.body_sensing_distance_m == pytest.approx(0.03)
+    row = world.skin.sensor_names.index("right_upper_forearm_12_sensor")
+    assert world.skin.sense_now()[row] == (1 if felt else 0)
+    assert world.skin.sense_now().sum() == (1 if felt else 0)
