@@ -10,14 +10,15 @@ Two orders exist and both are fixed by the paper:
   tree the column order is not cosmetic).
 
 A :class:`FeatureSet` names a subset (the paper's seven ablations, or any other); it selects
-dataset columns and says whether touch gating applies (without TS there is no gating).
+dataset columns and says whether touch gating applies (without TS there is no gating); the
+scikit-learn transformer that applies one is ``pipeline.models.ColumnSelector`` (this module
+stays free of scikit-learn, whose import takes 1-1.5 s that data generation does not need).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
-from sklearn.base import BaseEstimator, TransformerMixin
 from .errors import InputError
 
 FEATURE_DESCRIPTIONS = {
@@ -111,21 +112,3 @@ PAPER_FEATURE_SETS = tuple(
     FeatureSet.parse(name)
     for name in ("TS+HP+HS+GA+GS", "TS+HP+HS+GA", "TS+HP+GA+GS", "TS+HP+GA", "TS+HP", "TS", "HP")
 )
-
-
-class ColumnSelector(TransformerMixin, BaseEstimator):
-    """scikit-learn transformer keeping one feature set's columns of a 5-column dataset X.
-
-    ``make_pipeline(ColumnSelector("TS+HP"), KNeighborsClassifier(11, weights="distance"))``.
-    """
-
-    def __init__(self, feature_set: str = "all"):
-        self.feature_set = feature_set
-
-    def fit(self, X, y=None):
-        self.feature_set_ = FeatureSet.parse(str(self.feature_set))
-        self.n_features_in_ = len(DATASET_COLUMNS)
-        return self
-
-    def transform(self, X):
-        return FeatureSet.parse(str(self.feature_set)).select(X)

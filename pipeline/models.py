@@ -8,18 +8,37 @@ robot's. All are plain scikit-learn estimators, so they go into Pipelines and cr
 """
 from __future__ import annotations
 
+from sklearn.base import BaseEstimator, TransformerMixin
 from sklearn.neighbors import KNeighborsClassifier
 from sklearn.neural_network import MLPClassifier
 from sklearn.pipeline import Pipeline
 from sklearn.svm import SVC
 
-from .feature_sets import ColumnSelector, FeatureSet
+from .feature_sets import DATASET_COLUMNS, FeatureSet
 from .knn import FastKNN
 from .errors import InputError
 
 MODEL_NAMES = ("svm", "nn", "knn11", "knn51")
 MODEL_TITLES = {"svm": "SVM", "nn": "NN [5,10,1]", "knn11": "kNN-11", "knn51": "kNN-51"}
 KNN_NEIGHBORS = {"knn11": 11, "knn51": 51}
+
+
+class ColumnSelector(TransformerMixin, BaseEstimator):
+    """scikit-learn transformer keeping one feature set's columns of a 5-column dataset X.
+
+    ``make_pipeline(ColumnSelector("TS+HP"), KNeighborsClassifier(11, weights="distance"))``.
+    """
+
+    def __init__(self, feature_set: str = "all"):
+        self.feature_set = feature_set
+
+    def fit(self, X, y=None):
+        self.feature_set_ = FeatureSet.parse(str(self.feature_set))
+        self.n_features_in_ = len(DATASET_COLUMNS)
+        return self
+
+    def transform(self, X):
+        return FeatureSet.parse(str(self.feature_set)).select(X)
 
 
 def check_model_name(name: str) -> str:

@@ -8,15 +8,18 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .feature_sets import FeatureSet
 from .features import DEFAULT_POIS, FeatureConfig, FeatureExtractor, FrameFeatures
-from .model_io import TrainedModel, load_model
 from .observation import Observation
 from .scaling import FeatureScaling
 from .smoothing import MovingWindowSmoother, SmoothingConfig
+
+if TYPE_CHECKING:  # model files need scikit-learn (1-1.5 s to import): only when one is loaded
+    from .model_io import TrainedModel
 
 
 @dataclass(frozen=True, slots=True)
@@ -66,6 +69,8 @@ class IntentionRecognizer:
     @classmethod
     def from_model_file(cls, path: str | Path, feature_set: FeatureSet | str | None = None,
                         **kwargs) -> IntentionRecognizer:
+        from .model_io import load_model
+
         return cls.from_model(load_model(path, feature_set), **kwargs)
 
     def reset(self) -> None:

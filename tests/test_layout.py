@@ -72,3 +72,16 @@ def test_pipeline_imports_neither_demo_nor_pybullet():
             names = ([a.name for a in node.names] if isinstance(node, ast.Import)
                      else [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
             assert not [n for n in names if n.startswith(("demo", "pybullet"))], path
+
+
+def test_simulating_an_episode_does_not_import_scikit_learn():
+    """Data generation and sweep workers run episodes without a model file: importing
+    scikit-learn there costs each worker 1-1.5 s of its start (measured in `phri-demo dataset`)."""
+    import subprocess
+    import sys
+
+    code = ("import sys, demo.env, demo.case, demo.dataset.generation, demo.sensors.faults, pipeline.runtime; "
+            "print(sorted(m for m in sys.modules if m.split('.')[0] in ('sklearn', 'scipy')))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                         cwd=Path(__file__).resolve().parents[1]).stdout.strip()
+    assert out == "[]", out
