@@ -220,7 +220,12 @@ class EpisodeConfig:
     - distractions are points in the room at least ``min_distraction_rad`` from every task
       point and link, and (but for a ``hidden_face_share`` of them) where the face stays within
       ``max_face_angle_rad`` of the camera at ``camera_position_m``: the paper's distracted
-      frames have a gaze estimate, so its users' faces stayed in view.
+      frames have a gaze estimate, so its users' faces stayed in view. In the camera's image
+      (``camera_position_m`` looking at ``camera_target_m``) the line of sight must also lie
+      ``min_distraction_image_rad`` or more from the direction of every task point: the method
+      measures its gaze angles there, and a look 25 degrees off in the room can run straight
+      across the task in the image (a point behind and above the robot does). Without it the
+      distracted touches had alpha' median 0.19 against the paper's 0.30.
     - the nested groups (``walking`` to ``bump``) hold the finer draws of the shared steps and
       of each kind; the ``*_s`` ranges here are the headline durations.
     """
@@ -240,9 +245,11 @@ class EpisodeConfig:
     push_speed_mps: Range = (0.02, 0.10)  # a guiding push's speed
     fixation_jitter_rad: float = math.radians(7.0)
     camera_position_m: tuple[float, float, float] = CameraConfig().position_m
+    camera_target_m: tuple[float, float, float] = CameraConfig().target_m
     max_face_angle_rad: float = math.radians(80.0)
     hidden_face_share: float = 0.1
     min_distraction_rad: float = math.radians(25.0)
+    min_distraction_image_rad: float = math.radians(30.0)
     last_start_s: float = 2.5  # no interaction starts this close to the end
     walking: Walking = field(default_factory=Walking)
     attention: Attention = field(default_factory=Attention)

@@ -10,6 +10,7 @@ from typing import Callable, Mapping
 
 import numpy as np
 
+from demo.cell.camera import look_at
 from demo.cell.landmarks import Point, ready_landmarks
 from demo.human.builds import BodyDimensions
 
@@ -66,6 +67,20 @@ class Hold:
 
 def _unit(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v)
+
+
+def image_angle_rad(camera_R: np.ndarray, camera_eye: np.ndarray, origin: np.ndarray, a: np.ndarray,
+                    b: np.ndarray) -> float:
+    """Angle in the camera image between the directions from ``origin`` to ``a`` and to ``b``
+    (world points; ``camera_R`` has the camera's right, down, forward axes as columns). Uniform
+    focal length and principal point do not change image angles, so the pose alone decides."""
+    cam = (np.vstack([origin, a, b]) - camera_eye) @ camera_R
+    uv = cam[:, :2] / cam[:, 2:3]
+    u, v = uv[1] - uv[0], uv[2] - uv[0]
+    norms = float(np.linalg.norm(u) * np.linalg.norm(v))
+    if norms < 1e-12:
+        return 0.0
+    return math.acos(float(np.clip(u @ v / norms, -1.0, 1.0)))
 
 
 def facing_yaw(xy, target_xy) -> float:
@@ -150,8 +165,9 @@ class Timeline:
         """A script call that takes the eyes off the task: a point in the room (or "up").
 
         Mostly where the face stays within ``max_face_angle_rad`` of the camera, as in the
-        paper's data (a gaze estimator needs to see the face), and at least
-        ``min_distraction_rad`` from every task point and the robot's links.
+        paper's data (a gaze estimator needs to see the face), at least
+        ``min_distraction_rad`` from every task point and the robot's links, and in the camera's
+        image at least ``min_distraction_image_rad`` from the direction of every task point.
         """
         c, d = self.c, self.c.distraction
         if self.rng.random() < d.look_up_share:
@@ -159,6 +175,9 @@ class Timeline:
         eyes = np.array([self.xy[0], self.xy[1], self.dims.head_centre_height])
         to_camera = _unit(np.array(c.camera_position_m) - eyes)
         avoid = [_unit(np.array(p) - eyes) for p in (*self.points.task_m.values(), *self.points.pads_m.values())]
+        camera_eye = np.array(c.camera_position_m)
+        camera_R = look_at(c.camera_position_m, c.camera_target_m)[:3, :3]
+        task_points = list(self.points.task_m.values())
         hidden_face_ok = self.rng.random() < c.hidden_face_share
         point = None
         for _ in range(d.tries):
@@ -169,6 +188,9 @@ class Timeline:
                 continue
             face = math.acos(float(np.clip(direction @ to_camera, -1, 1)))
             if face > c.max_face_angle_rad and not hidden_face_ok:
+                continue
+            ahead = eyes + 0.3 * direction
+            if min(image_angle_rad(camera_R, camera_eye, eyes, ahead, np.array(q)) for q in task_points) < c.min_distraction_image_rad:
                 continue
             point = eyes + direction * self.u(d.distance_m)
             break
