@@ -142,6 +142,7 @@ class OtherHandKind:
     raise_s: float = 0.8  # the free hand's reach
     look_after_raise_s: float = 0.4  # the eyes go to it this long after it starts rising
     lower_s: float = 0.8  # the free hand's release
+    tries: int = 20  # raise points drawn for one off the task in the camera's image (see EpisodeConfig)
 
 
 @dataclass(frozen=True)

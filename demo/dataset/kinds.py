@@ -85,15 +85,25 @@ def other_hand(tl: Timeline) -> None:
     def hold(hand: str, link: str, t_grasp: float, watching: str) -> Hold:
         other = "left" if hand == "right" else "right"
         t_end = t_grasp + tl.u(c.hold_s)
-        # the free hand comes up out to the side, away from the robot (as if holding something), and is watched
+        # the free hand comes up out to the side, away from the robot (as if holding something), and is
+        # watched; where, in the camera's image, the eyes on it do not run across the task (as a
+        # distraction's must not), or the best of ``tries`` draws
         t_raise = t_grasp + tl.u(c.raise_after_s)
         side = 1.0 if other == "left" else -1.0
-        forward = tl.u(c.forward_m)
-        lateral = side * tl.u(c.lateral_m)
-        point = (tl.xy[0] + forward * math.cos(tl.yaw) - lateral * math.sin(tl.yaw),
-                 tl.xy[1] + forward * math.sin(tl.yaw) + lateral * math.cos(tl.yaw),
-                 tl.dims.shoulder_height - tl.u(c.below_shoulder_m))
-        tl.call(t_raise, "reach", other, tuple(round(v, 3) for v in point), duration=c.raise_s)
+        eyes = tl.eyes_m()
+        best, best_angle = None, -1.0
+        for _ in range(c.tries):
+            forward = tl.u(c.forward_m)
+            lateral = side * tl.u(c.lateral_m)
+            point = np.array([tl.xy[0] + forward * math.cos(tl.yaw) - lateral * math.sin(tl.yaw),
+                              tl.xy[1] + forward * math.sin(tl.yaw) + lateral * math.cos(tl.yaw),
+                              tl.dims.shoulder_height - tl.u(c.below_shoulder_m)])
+            angle = tl.image_angle_off_task(eyes, point)
+            if angle > best_angle:
+                best, best_angle = point, angle
+            if angle >= tl.c.min_distraction_image_rad:
+                break
+        tl.call(t_raise, "reach", other, tuple(round(float(v), 3) for v in best), duration=c.raise_s)
         tl.call(t_raise + c.look_after_raise_s, "look_at", f"{other}_hand")
         return Hold(t_end, f", watching the {other} hand", ((other, c.lower_s),))
 

@@ -161,6 +161,17 @@ class Timeline:
             return str(self.rng.choice(["tool_tip", "screen", "workpiece"], p=list(attention.free_watch_p)))
         return str(self.rng.choice([link, "tool_tip", "workpiece"], p=list(attention.holding_watch_p)))
 
+    def eyes_m(self) -> np.ndarray:
+        return np.array([self.xy[0], self.xy[1], self.dims.head_centre_height])
+
+    def image_angle_off_task(self, eyes: np.ndarray, looked_at: np.ndarray) -> float:
+        """Smallest angle in the camera's image between the line of sight from ``eyes`` to
+        ``looked_at`` and the direction from the eyes to a task point (rad)."""
+        c = self.c
+        camera_R = look_at(c.camera_position_m, c.camera_target_m)[:3, :3]
+        eye = np.array(c.camera_position_m)
+        return min(image_angle_rad(camera_R, eye, eyes, looked_at, np.array(q)) for q in self.points.task_m.values())
+
     def distraction(self) -> tuple[str, tuple]:
         """A script call that takes the eyes off the task: a point in the room (or "up").
 
@@ -172,12 +183,9 @@ class Timeline:
         c, d = self.c, self.c.distraction
         if self.rng.random() < d.look_up_share:
             return "look_away", ("up",)
-        eyes = np.array([self.xy[0], self.xy[1], self.dims.head_centre_height])
+        eyes = self.eyes_m()
         to_camera = _unit(np.array(c.camera_position_m) - eyes)
         avoid = [_unit(np.array(p) - eyes) for p in (*self.points.task_m.values(), *self.points.pads_m.values())]
-        camera_eye = np.array(c.camera_position_m)
-        camera_R = look_at(c.camera_position_m, c.camera_target_m)[:3, :3]
-        task_points = list(self.points.task_m.values())
         hidden_face_ok = self.rng.random() < c.hidden_face_share
         point = None
         for _ in range(d.tries):
@@ -189,8 +197,7 @@ class Timeline:
             face = math.acos(float(np.clip(direction @ to_camera, -1, 1)))
             if face > c.max_face_angle_rad and not hidden_face_ok:
                 continue
-            ahead = eyes + 0.3 * direction
-            if min(image_angle_rad(camera_R, camera_eye, eyes, ahead, np.array(q)) for q in task_points) < c.min_distraction_image_rad:
+            if self.image_angle_off_task(eyes, eyes + 0.3 * direction) < c.min_distraction_image_rad:
                 continue
             point = eyes + direction * self.u(d.distance_m)
             break

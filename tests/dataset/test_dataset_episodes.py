@@ -166,8 +166,6 @@ def test_cell_points_are_the_worlds_to_the_millimetre():
 def test_distractions_look_away_in_the_cameras_image_too(seed):
     """A look 25 degrees off every task point in the room can still run across the task in the
     overhead image, where the method measures its gaze angles; the draw refuses those."""
-    import math
-
     from demo.cell.camera import look_at
     from demo.dataset.timeline import Timeline, image_angle_rad
 
