@@ -117,11 +117,17 @@ class SweepConfig:
 
     @property
     def settings(self) -> dict:
-        """What rows of one sweep folder must share (written to DIR/sweep.json)."""
-        from demo.sweep.episodes import TOWARD_WORKPIECE_SHARE
+        """What rows of one sweep folder must share (written to DIR/sweep.json). ``episode_config``
+        fingerprints every number the episodes are drawn with, so a folder made before one of
+        them changed is refused rather than resumed with other people in it."""
+        import hashlib
 
+        from demo.sweep.episodes import TOWARD_WORKPIECE_SHARE, episode_config
+
+        draws = hashlib.sha256(repr(episode_config(self.seconds)).encode("utf-8")).hexdigest()[:16]
         return {"seed": self.seed, "seconds": self.seconds, "physics_hz": self.physics_hz,
-                "pipeline_hz": self.pipeline_hz, "video": False, "toward_workpiece_share": TOWARD_WORKPIECE_SHARE}
+                "pipeline_hz": self.pipeline_hz, "video": False, "toward_workpiece_share": TOWARD_WORKPIECE_SHARE,
+                "episode_config": draws}
 
 
 def min_seconds() -> float:

@@ -175,3 +175,20 @@ def test_ctrl_c_keeps_the_finished_pairs_and_the_same_command_goes_on(tmp_path, 
     monkeypatch.setattr(worker, "run_pair", real)
     assert main(argv) == 0
     assert len(lines(tmp_path / "sweep.csv")) == 1 + 4
+
+
+def test_a_folder_made_with_other_episode_draws_is_refused(tmp_path, capsys):
+    """sweep.json fingerprints the episode draws: a folder from before a change to them (here,
+    its fingerprint edited) would otherwise be resumed with other people in its rows."""
+    from demo.sweep.config import SweepConfig
+
+    settings = SweepConfig(episodes=2, faults=(), seed=4, seconds=6.0).settings  # as ARGS
+    assert settings["episode_config"] == SweepConfig(episodes=9, faults=(), seed=4, seconds=6.0).settings["episode_config"]
+    assert settings["episode_config"] != SweepConfig(episodes=2, faults=(), seed=4, seconds=12.0).settings["episode_config"]
+    out = tmp_path / "old"
+    out.mkdir()
+    (out / "sweep.json").write_text(json.dumps({**settings, "episode_config": "0123456789abcdef"}))
+    (out / "sweep.csv").write_text(",".join(HEADER) + "\n")
+    assert main(ARGS + ["--faults", "none", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "episode_config '0123456789abcdef'" in err and "seed" not in err and "choose another --out" in err
