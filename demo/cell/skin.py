@@ -39,7 +39,8 @@ class TouchSkinConfig:
         if self.sensing_distance_m < 0:
             raise ValueError(f"TouchSkinConfig.sensing_distance_m must be >= 0, got {self.sensing_distance_m}")
         if self.body_sensing_distance_m < 0:
-            raise ValueError(f"TouchSkinConfig.body_sensing_distance_m must be >= 0, got {self.body_sensing_distance_m}")
+            raise ValueError("TouchSkinConfig.body_sensing_distance_m must be >= 0, "
+                             f"got {self.body_sensing_distance_m}")
 
 
 class TouchSkin:

@@ -98,7 +98,8 @@ class World:
         self._ready_q = ready_q(self.robot.actuated_joint_names)
         self.robot.reset_q(self._ready_q)
         self.bodies = build_workcell(self.client, cfg.layout)
-        self.skin = TouchSkin(self.robot, TouchSkinConfig(cfg.touch_period_s, cfg.sensing_distance_m, cfg.body_sensing_distance_m,
+        self.skin = TouchSkin(self.robot, TouchSkinConfig(cfg.touch_period_s, cfg.sensing_distance_m,
+                                                          cfg.body_sensing_distance_m,
                                                           recolour_pads=cfg.recolour_pads))
         self.camera = OverheadCamera(self.client, cam_cfg, egl_loaded=cfg.use_egl)
         self.static_layer = self._make_static_layer() if self._static_layer_applies() else None

@@ -13,6 +13,7 @@ import numpy as np
 from demo.cell.camera import look_at
 from demo.cell.landmarks import Point, ready_landmarks
 from demo.human.builds import BodyDimensions
+from pipeline.features import angle_between_2d
 
 from .episode_config import EpisodeConfig
 from .plans import ScriptCall, Segment
@@ -72,15 +73,14 @@ def _unit(v: np.ndarray) -> np.ndarray:
 def image_angle_rad(camera_R: np.ndarray, camera_eye: np.ndarray, origin: np.ndarray, a: np.ndarray,
                     b: np.ndarray) -> float:
     """Angle in the camera image between the directions from ``origin`` to ``a`` and to ``b``
-    (world points; ``camera_R`` has the camera's right, down, forward axes as columns). Uniform
-    focal length and principal point do not change image angles, so the pose alone decides."""
+    (world points; ``camera_R`` has the camera's right, down, forward axes as columns), as the
+    pipeline measures gaze angles; 0 where undefined. Uniform focal length and principal point
+    do not change image angles, so the pose alone decides."""
     cam = (np.vstack([origin, a, b]) - camera_eye) @ camera_R
     uv = cam[:, :2] / cam[:, 2:3]
-    u, v = uv[1] - uv[0], uv[2] - uv[0]
-    norms = float(np.linalg.norm(u) * np.linalg.norm(v))
-    if norms < 1e-12:
-        return 0.0
-    return math.acos(float(np.clip(u @ v / norms, -1.0, 1.0)))
+    (ux, uy), (vx, vy) = uv[1] - uv[0], uv[2] - uv[0]
+    angle = angle_between_2d(float(ux), float(uy), float(vx), float(vy))
+    return 0.0 if math.isnan(angle) else angle
 
 
 def facing_yaw(xy, target_xy) -> float:
@@ -93,6 +93,8 @@ class Timeline:
     def __init__(self, rng: np.random.Generator, config: EpisodeConfig):
         self.rng, self.c = rng, config
         self.points = ready_points_m()
+        self._camera_pose = (look_at(config.camera_position_m, config.camera_target_m)[:3, :3],
+                             np.array(config.camera_position_m))
         self.build = str(rng.choice(list(config.builds)))
         self.dims = BodyDimensions.from_build(self.build)
         self.reach_m = self.dims.upper_arm + self.dims.forearm + config.holding.palm_share * self.dims.hand
@@ -167,10 +169,8 @@ class Timeline:
     def image_angle_off_task(self, eyes: np.ndarray, looked_at: np.ndarray) -> float:
         """Smallest angle in the camera's image between the line of sight from ``eyes`` to
         ``looked_at`` and the direction from the eyes to a task point (rad)."""
-        c = self.c
-        camera_R = look_at(c.camera_position_m, c.camera_target_m)[:3, :3]
-        eye = np.array(c.camera_position_m)
-        return min(image_angle_rad(camera_R, eye, eyes, looked_at, np.array(q)) for q in self.points.task_m.values())
+        R, eye = self._camera_pose
+        return min(image_angle_rad(R, eye, eyes, looked_at, np.array(q)) for q in self.points.task_m.values())
 
     def distraction(self) -> tuple[str, tuple]:
         """A script call that takes the eyes off the task: a point in the room (or "up").

@@ -166,21 +166,18 @@ def test_cell_points_are_the_worlds_to_the_millimetre():
 def test_distractions_look_away_in_the_cameras_image_too(seed):
     """A look 25 degrees off every task point in the room can still run across the task in the
     overhead image, where the method measures its gaze angles; the draw refuses those."""
-    from demo.cell.camera import look_at
-    from demo.dataset.timeline import Timeline, image_angle_rad
+    from demo.dataset.timeline import Timeline
 
     def worst_image_angles(config):
         tl = Timeline(np.random.default_rng(seed), config)
-        eyes = np.array([tl.xy[0], tl.xy[1], tl.dims.head_centre_height])
-        R = look_at(config.camera_position_m, config.camera_target_m)[:3, :3]
-        eye = np.array(config.camera_position_m)
+        eyes = tl.eyes_m()
         angles = []
         for _ in range(60):
             method, args = tl.distraction()
             if method != "look_at":
                 continue
             ahead = eyes + 0.3 * (np.array(args[0]) - eyes) / np.linalg.norm(np.array(args[0]) - eyes)
-            angles.append(min(image_angle_rad(R, eye, eyes, ahead, np.array(q)) for q in tl.points.task_m.values()))
+            angles.append(tl.image_angle_off_task(eyes, ahead))
         return np.array(angles)
 
     config = EpisodeConfig()
