@@ -3,6 +3,12 @@
 The paper scales hand distance, hand speed, gaze angle and gaze speed by their maxima "as seen
 during training", constant afterwards. They belong to the model: a classifier trained on
 features scaled one way is meaningless on features scaled another, so they are saved with it.
+
+One departure: the hand speed's constant is a high quantile (``HAND_SPEED_QUANTILE``) of the
+training speeds, not their maximum, and faster readings clip to 1. The fastest "hand speeds"
+are keypoint jumps (a hidden wrist read on the robot's surface: 5.6-5.7 m/s in the default
+data, next to 2.1 m/s for the fastest real motion), so the maximum was set by one or two frames
+and squeezed every real hand motion towards 0 (median HS of touches 0.004, the paper's 0.035).
 """
 from __future__ import annotations
 
@@ -14,6 +20,10 @@ from typing import Iterable
 
 import numpy as np
 from .errors import InputError
+
+
+# the share of training hand speeds at or under d_dot_max (see the module's docstring)
+HAND_SPEED_QUANTILE = 0.995
 
 
 @dataclass(frozen=True)
@@ -40,8 +50,12 @@ class FeatureScaling:
             object.__setattr__(self, f.name, float(value))
 
     @classmethod
-    def fit(cls, d_m, d_dot_mps, alpha_rad, alpha_dot_radps) -> FeatureScaling:
-        """The maxima of raw training values (NaN and inf, i.e. frames without a value, ignored)."""
+    def fit(cls, d_m, d_dot_mps, alpha_rad, alpha_dot_radps,
+            hand_speed_quantile: float = HAND_SPEED_QUANTILE) -> FeatureScaling:
+        """The maxima of raw training values (NaN and inf, i.e. frames without a value, ignored),
+        but for the hand speed: its ``hand_speed_quantile`` (1.0: the maximum, as the paper)."""
+        if not 0.5 <= hand_speed_quantile <= 1.0:
+            raise InputError(f"hand_speed_quantile must be in [0.5, 1], got {hand_speed_quantile!r}")
         maxima = {}
         for name, values in (
             ("d_max_m", d_m), ("d_dot_max_mps", d_dot_mps),
@@ -51,7 +65,11 @@ class FeatureScaling:
             v = v[np.isfinite(v)]
             if v.size == 0 or v.max() <= 0:
                 raise InputError(f"cannot fit {name}: no finite positive training value")
-            maxima[name] = float(v.max())
+            if name == "d_dot_max_mps" and hand_speed_quantile < 1.0:
+                positive = v[v > 0]  # a hand at rest says nothing of how fast hands move
+                maxima[name] = float(np.quantile(positive, hand_speed_quantile))
+            else:
+                maxima[name] = float(v.max())
         return cls(**maxima)
 
     @classmethod

@@ -41,7 +41,7 @@ def distracted(tl: Timeline) -> None:
     def hold(hand: str, link: str, t_grasp: float, watching: str) -> Hold:
         t_away = t_grasp + tl.u(c.away_after_s)
         away = tl.u(tl.c.distraction_s)
-        method, args = tl.distraction()
+        method, args = tl.distraction(held=link)
         tl.call(t_away, method, *args)
         tl.glances(t_grasp, t_away, watching)
         t_end = t_away + away
@@ -67,7 +67,7 @@ def blind(tl: Timeline) -> None:
     c = tl.c.blind
 
     def look_away(link: str) -> str:
-        method, args = tl.distraction()
+        method, args = tl.distraction(held=link)
         tl.call(max(0.0, tl.t - c.look_away_lead_s), method, *args)
         return f"{method} {args[0]}"
 
@@ -86,8 +86,10 @@ def other_hand(tl: Timeline) -> None:
         other = "left" if hand == "right" else "right"
         t_end = t_grasp + tl.u(c.hold_s)
         # the free hand comes up out to the side, away from the robot (as if holding something), and is
-        # watched; where, in the camera's image, the eyes on it do not run across the task (as a
-        # distraction's must not), or the best of ``tries`` draws
+        # watched; where, in the camera's image, the eyes on it do not run across the task or the
+        # held link (as a distraction's must not). When none of ``tries`` draws does, the hand
+        # still comes up, but the eyes go to a distraction instead: watching it would look like
+        # watching the task, and the touch is unintentional either way.
         t_raise = t_grasp + tl.u(c.raise_after_s)
         side = 1.0 if other == "left" else -1.0
         eyes = tl.eyes_m()
@@ -98,14 +100,19 @@ def other_hand(tl: Timeline) -> None:
             point = np.array([tl.xy[0] + forward * math.cos(tl.yaw) - lateral * math.sin(tl.yaw),
                               tl.xy[1] + forward * math.sin(tl.yaw) + lateral * math.cos(tl.yaw),
                               tl.dims.shoulder_height - tl.u(c.below_shoulder_m)])
-            angle = tl.image_angle_off_task(eyes, point)
+            angle = tl.image_angle_off_task(eyes, point, held=link)
             if angle > best_angle:
                 best, best_angle = point, angle
             if angle >= tl.c.min_distraction_image_rad:
                 break
         tl.call(t_raise, "reach", other, tuple(round(float(v), 3) for v in best), duration=c.raise_s)
-        tl.call(t_raise + c.look_after_raise_s, "look_at", f"{other}_hand")
-        return Hold(t_end, f", watching the {other} hand", ((other, c.lower_s),))
+        if best_angle >= tl.c.min_distraction_image_rad:
+            tl.call(t_raise + c.look_after_raise_s, "look_at", f"{other}_hand")
+            return Hold(t_end, f", watching the {other} hand", ((other, c.lower_s),))
+        method, args = tl.distraction(held=link)
+        tl.call(t_raise + c.look_after_raise_s, method, *args)
+        detail = f", the {other} hand raised (no spot off the task to watch it), {method} {args[0]}"
+        return Hold(t_end, detail, ((other, c.lower_s),))
 
     tl.hold_link("other_hand", tl.watch_task, hold)
 

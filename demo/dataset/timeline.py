@@ -166,19 +166,22 @@ class Timeline:
     def eyes_m(self) -> np.ndarray:
         return np.array([self.xy[0], self.xy[1], self.dims.head_centre_height])
 
-    def image_angle_off_task(self, eyes: np.ndarray, looked_at: np.ndarray) -> float:
+    def image_angle_off_task(self, eyes: np.ndarray, looked_at: np.ndarray, held: str | None = None) -> float:
         """Smallest angle in the camera's image between the line of sight from ``eyes`` to
-        ``looked_at`` and the direction from the eyes to a task point (rad)."""
+        ``looked_at`` and the direction from the eyes to a task point, or to the ``held`` link
+        (the touching hand lies on it, and the method's hand points of interest count) (rad)."""
         R, eye = self._camera_pose
-        return min(image_angle_rad(R, eye, eyes, looked_at, np.array(q)) for q in self.points.task_m.values())
+        points = [*self.points.task_m.values(), *([self.points.pads_m[held]] if held else [])]
+        return min(image_angle_rad(R, eye, eyes, looked_at, np.array(q)) for q in points)
 
-    def distraction(self) -> tuple[str, tuple]:
+    def distraction(self, held: str | None = None) -> tuple[str, tuple]:
         """A script call that takes the eyes off the task: a point in the room (or "up").
 
         Mostly where the face stays within ``max_face_angle_rad`` of the camera, as in the
         paper's data (a gaze estimator needs to see the face), at least
         ``min_distraction_rad`` from every task point and the robot's links, and in the camera's
-        image at least ``min_distraction_image_rad`` from the direction of every task point.
+        image at least ``min_distraction_image_rad`` from the direction of every task point and
+        of the ``held`` link, if any.
         """
         c, d = self.c, self.c.distraction
         if self.rng.random() < d.look_up_share:
@@ -197,7 +200,7 @@ class Timeline:
             face = math.acos(float(np.clip(direction @ to_camera, -1, 1)))
             if face > c.max_face_angle_rad and not hidden_face_ok:
                 continue
-            if self.image_angle_off_task(eyes, eyes + 0.3 * direction) < c.min_distraction_image_rad:
+            if self.image_angle_off_task(eyes, eyes + 0.3 * direction, held) < c.min_distraction_image_rad:
                 continue
             point = eyes + direction * self.u(d.distance_m)
             break

@@ -185,3 +185,50 @@ def test_distractions_look_away_in_the_cameras_image_too(seed):
     assert drawn.size >= 30 and drawn.min() >= config.min_distraction_image_rad - 1e-9
     unconstrained = worst_image_angles(EpisodeConfig(min_distraction_image_rad=0.0))
     assert (unconstrained < config.min_distraction_image_rad).mean() > 0.05  # the check is not idle
+
+
+@pytest.mark.parametrize("link", ["right_wrist", "left_upper_forearm"])
+def test_distractions_while_holding_look_off_the_held_link_in_the_image(link):
+    """The touching hand is a point of interest too: a look away while holding must not cross the
+    held link in the camera's image, or alpha' stays small through the whole distraction."""
+    from demo.dataset.timeline import Timeline, image_angle_rad
+
+    config = EpisodeConfig()
+    tl = Timeline(np.random.default_rng(3), config)
+    eyes = tl.eyes_m()
+    R_eye = tl._camera_pose
+    pad = np.array(tl.points.pads_m[link])
+
+    def off_held(held):
+        angles = []
+        for _ in range(60):
+            method, args = tl.distraction(held=held)
+            if method == "look_at":
+                ahead = eyes + 0.3 * (np.array(args[0]) - eyes) / np.linalg.norm(np.array(args[0]) - eyes)
+                angles.append(image_angle_rad(*R_eye, eyes, ahead, pad))
+        return np.array(angles)
+
+    held = off_held(link)
+    assert held.size >= 30 and held.min() >= config.min_distraction_image_rad - 1e-9
+    assert (off_held(None) < config.min_distraction_image_rad).any()  # the check is not idle
+
+
+def test_other_hand_without_a_spot_off_the_task_looks_away_instead():
+    """When no raise point lets the eyes on the free hand stay off the task in the image, the
+    hand still comes up but the eyes go to a distraction: watching it would look like attention."""
+    from dataclasses import replace
+    from demo.dataset.planner import OtherHandKind
+
+    toward_robot = replace(EpisodeConfig(), mix=EpisodeMix(**{k: float(k == "other_hand") for k in KINDS}),
+                           other_hand=OtherHandKind(forward_m=(0.45, 0.45), lateral_m=(0.0, 0.0), tries=1))
+    found = 0
+    for plan in _plans(6, toward_robot):
+        for segment in plan.segments:
+            assert "watching the" not in segment.detail or "hand raised" in segment.detail
+            found += "no spot off the task" in segment.detail
+        hand_looks = [c for c in plan.calls if c.method == "look_at" and str(c.args[0]).endswith("_hand")]
+        assert not hand_looks, hand_looks
+    assert found >= 3
+    # with the default draw the free hand is watched
+    default = replace(EpisodeConfig(), mix=EpisodeMix(**{k: float(k == "other_hand") for k in KINDS}))
+    assert any("watching the" in s.detail for p in _plans(6, default) for s in p.segments)

@@ -8,6 +8,7 @@ import pytest
 
 from pipeline.features import (
     FeatureConfig, FeatureExtractor, angle_between_2d, full_feature_names, gaze_angle_rad, reduced_from_raw,
+    scale_to_unit,
 )
 from pipeline.observation import Observation
 from pipeline.scaling import FeatureScaling
@@ -241,3 +242,20 @@ def test_scaling_fit_save_load(tmp_path):
     (tmp_path / "bad.json").write_text('{"d_max_m": 1.0}')
     with pytest.raises(ValueError, match="bad.json: missing keys"):
         FeatureScaling.load(tmp_path / "bad.json")
+
+
+def test_hand_speed_scale_is_a_high_quantile_not_one_keypoint_jump():
+    # 999 hand speeds of real motion (0.01-1 m/s) and one wrist keypoint jumping onto the robot
+    speeds = np.append(np.linspace(0.01, 1.0, 999), 5.7)
+    others = dict(d_m=[0.5], alpha_rad=[1.0], alpha_dot_radps=[2.0])
+    robust = FeatureScaling.fit(d_dot_mps=speeds, **others)
+    assert 0.98 < robust.d_dot_max_mps < 1.01  # the jump does not set the scale
+    assert FeatureScaling.fit(d_dot_mps=speeds, hand_speed_quantile=1.0, **others).d_dot_max_mps == 5.7
+    # zeros (a hand at rest, frames without a touch) do not pull the quantile down
+    with_rest = FeatureScaling.fit(d_dot_mps=np.append(speeds, np.zeros(5000)), **others)
+    assert with_rest.d_dot_max_mps == robust.d_dot_max_mps
+    # the other constants stay maxima, and a faster reading clips to 1
+    assert (robust.d_max_m, robust.alpha_max_rad, robust.alpha_dot_max_radps) == (0.5, 1.0, 2.0)
+    assert scale_to_unit(5.7, robust.d_dot_max_mps) == 1.0
+    with pytest.raises(ValueError, match="hand_speed_quantile"):
+        FeatureScaling.fit(d_dot_mps=speeds, hand_speed_quantile=0.2, **others)
