@@ -51,7 +51,9 @@ def page(summaries: list[dict], command: str, notes: str = "") -> str:
            "*pushed*, that while the interaction force exceeds 2 N; *false stop*, stiff while the script says "
            "intentional; *peak force*, the largest person-robot contact force, by body region, against "
            "ISO/TS 15066's transient limits (twice its quasi-static values; the table is in "
-           "`demo/sweep/contact.py`).", "", "![report](safety_report.png)", ""]
+           "`demo/sweep/contact.py`), as the largest single 4 ms physics step and, beside it, as the largest "
+           "mean over 20 ms (the contact solver resolves a press in a few large impulses no body feels as "
+           "such; the window is this project's choice, not the standard's).", "", "![report](safety_report.png)", ""]
     if notes:
         out += [notes.strip(), ""]
     for summary in summaries:
@@ -78,6 +80,9 @@ def _part(summary: dict) -> list[str]:
                    f"{_latency(c2.get('stiffen_latency_events'))} |")
         out.append(f"| regain latency | {_latency(c1.get('regain_latency_events'))} | "
                    f"{_latency(c2.get('regain_latency_events'))} |")
+        iso = lambda b: "--" if not b else (f"{b['single_step']} / {b['sustained_20ms']} of {b['episodes']}")  # noqa: E731
+        out.append(f"| episodes over an ISO limit: single-step peak / 20 ms mean | "
+                   f"{iso(c1.get('iso_exceeded_episodes'))} | {iso(c2.get('iso_exceeded_episodes'))} |")
         out.append("")
     out += ["## The goals of issue 12, on these episodes", "", "| goal | measured | met |", "|---|---|---|"]
     for goal, g in summary["goals"].items():

@@ -29,6 +29,13 @@ torso split into chest, abdomen and back by where on it the contact lies) and ad
 grasping hand's spring force (:mod:`demo.human.hand_force`: the simulated hand pulls the robot
 through that spring, not through contact points), keeping the largest per region, over the whole
 case (``peaks``) and during the script's bumps only (``bump_peaks``).
+
+Those peaks are single physics steps (4 ms at 250 Hz). A rigid-body contact solver resolves a
+body pressed into a link in a few large impulses, which no body feels as such: human tissue and
+the measuring devices of ISO/TS 15066 integrate over some milliseconds. The hook therefore also
+keeps ``sustained_peaks``: the largest force per region averaged over ``SUSTAINED_WINDOW_S``
+(20 ms, our choice, not a figure of the standard). Both are reported; the sweep's CSV columns
+keep the single-step peak.
 """
 from __future__ import annotations
 
@@ -59,6 +66,7 @@ LINK_REGIONS: dict[str, str] = {
     "left_thigh": "legs", "right_thigh": "legs", "left_shank": "legs", "right_shank": "legs",
     "left_foot": "legs", "right_foot": "legs",
 }
+SUSTAINED_WINDOW_S = 0.02  # a force averaged over this long, for ``PeakForceHook.sustained_peaks``
 ABDOMEN_BELOW_SHARE = 0.45  # the lower 45 % of the torso's front is the abdomen, the rest the chest
 
 
@@ -103,12 +111,18 @@ class PeakForceHook:
         self._hand_index = {hand: avatar.link_index(f"{hand}_hand") for hand in ("left", "right")}
         self.peaks: dict[str, float] = {}
         self.bump_peaks: dict[str, float] = {}
+        self.sustained_peaks: dict[str, float] = {}
+        self.sustained_bump_peaks: dict[str, float] = {}
+        self._window_steps = max(1, round(SUSTAINED_WINDOW_S * world.config.physics_hz))
+        self._recent: list[dict[str, float]] = []  # the last steps' largest force per region
         self._bumps = bump_intervals(env.script)
         world.add_pre_step_hook(self)
 
     def __call__(self, world) -> None:
         contacts = p.getContactPoints(bodyA=self.avatar_id, bodyB=self.robot_id, physicsClientId=self.client)
         if not contacts and not self.grasps:
+            if self._recent:
+                self._remember({}, world.t)
             return
         sums: dict[tuple[int, str], float] = {}
         torso_pose = None
@@ -132,11 +146,35 @@ class PeakForceHook:
             key = (self._hand_index[hand], "hand")
             sums[key] = sums.get(key, 0.0) + magnitude
         t = world.t
-        during_bump = any(t0 <= t < t1 for t0, t1 in self._bumps)
-        for peaks in (self.peaks, self.bump_peaks) if during_bump else (self.peaks,):
+        for peaks in (self.peaks, self.bump_peaks) if self._during_bump(t) else (self.peaks,):
             for (_, region), force in sums.items():
                 if force > peaks.get(region, 0.0):
                     peaks[region] = force
+        step: dict[str, float] = {}
+        for (_, region), force in sums.items():
+            step[region] = max(step.get(region, 0.0), force)
+        self._remember(step, t)
+
+    def _during_bump(self, t: float) -> bool:
+        return any(t0 <= t < t1 for t0, t1 in self._bumps)
+
+    def _remember(self, step: dict[str, float], t: float) -> None:
+        """Add one step's forces to the window and raise the sustained peaks with its mean."""
+        recent = self._recent
+        recent.append(step)
+        if len(recent) > self._window_steps:
+            del recent[0]
+        if not any(recent):
+            recent.clear()  # nothing in the window: stop averaging until the next contact
+            return
+        n = self._window_steps  # steps before the first contact count as 0 N
+        during_bump = self._during_bump(t)
+        for region in {r for forces in recent for r in forces}:
+            mean = sum(forces.get(region, 0.0) for forces in recent) / n
+            if mean > self.sustained_peaks.get(region, 0.0):
+                self.sustained_peaks[region] = mean
+            if during_bump and region in step and mean > self.sustained_bump_peaks.get(region, 0.0):
+                self.sustained_bump_peaks[region] = mean
 
 
 def bump_intervals(script) -> tuple[tuple[float, float], ...]:

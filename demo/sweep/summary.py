@@ -88,6 +88,12 @@ def _bump_peak(pair: Pair, case: str) -> float:
     return float(value if value is not None else pair.rows[case]["peak_force_n"] or 0.0)
 
 
+def _sustained_bump_peak(pair: Pair, case: str) -> float | None:
+    """The largest 20 ms mean contact force during the bumps (None in a sweep from before it)."""
+    value = pair.details[case].get("sustained_bump_peak_force_n")
+    return None if value is None else float(value)
+
+
 def _events(pairs: Sequence[Pair], case: str, which: str, kind: str | None = None) -> list:
     return [e[1] for p in pairs for e in p.details[case].get(which, []) if kind is None or e[2] == kind]
 
@@ -107,6 +113,11 @@ def case_block(pairs: Sequence[Pair], case: str) -> dict:
     block["errors_total"] = int(sum(r["errors"] or 0 for r in rows))
     block["bump_peak_force_n"] = mean_ci([_bump_peak(p, case) for p in pairs
                                           if "bump" in p.details[case].get("kinds", [])])
+    # episodes over an ISO/TS 15066 transient limit, by the single-step peak and by the 20 ms mean
+    block["iso_exceeded_episodes"] = {
+        "single_step": sum(1 for p in pairs if (p.details[case].get("max_ratio_iso") or 0.0) > 1.0),
+        "sustained_20ms": sum(1 for p in pairs if (p.details[case].get("sustained_max_ratio_iso") or 0.0) > 1.0),
+        "episodes": len(pairs)}
     block["script_warnings_total"] = int(sum(p.details[case].get("script_warnings", 0) for p in pairs))
     block["watchdog_trips_total"] = int(sum(p.details[case].get("watchdog_trips", 0) for p in pairs))
     return block
@@ -131,6 +142,8 @@ def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Seque
     bump_force = {(p.episode, c): _bump_peak(p, c) for p in bumps for c in CASE_STEMS}
     higher = [(p.episode, bump_force[p.episode, "case1"] - bump_force[p.episode, "case2"]) for p in bumps
               if bump_force[p.episode, "case1"] > bump_force[p.episode, "case2"]]
+    sustained = [(_sustained_bump_peak(p, "case1"), _sustained_bump_peak(p, "case2")) for p in bumps]
+    sustained_higher = sum(1 for c1, c2 in sustained if c1 is not None and c2 is not None and c1 > c2)
     out = {
         "pushed_excess_case1_over_case2": {"value": ratio, "case1_s": c1, "case2_s": c2, "max": g["excess_ratio_max"],
                                            "met": None if ratio is None else ratio <= g["excess_ratio_max"]},
@@ -148,6 +161,7 @@ def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Seque
         "bump_peak_force_case1_above_case2": {"value": len(higher), "bump_episodes": len(bumps),
                                               "largest_excess_n": max((d for _, d in higher), default=None),
                                               "episodes": [e for e, _ in higher], "max": 0,
+                                              "sustained_20ms_value": sustained_higher,
                                               "met": None if not bumps else not higher},
     }
     if nominal is not None:

@@ -76,6 +76,7 @@ def run_case(task: PairTask, case: Case, model) -> tuple[dict, dict]:
             contact = bool(env.world.tool_contacts)
             errors, trips = len(env.errors), env.watchdog_trips
             peaks, bump_peaks = dict(hook.peaks), dict(hook.bump_peaks)
+            sustained, sustained_bump = dict(hook.sustained_peaks), dict(hook.sustained_bump_peaks)
     peak_n, region, ratio = peak_summary(peaks)
     row = {
         "episode": task.episode, "seed": task.seed, "fault": task.fault, "case": case.file_stem,
@@ -94,6 +95,9 @@ def run_case(task: PairTask, case: Case, model) -> tuple[dict, dict]:
         "peak_force_by_region_n": rounded_peaks(peaks), "max_ratio_iso": round(max_iso_ratio(peaks), 6),
         "bump_peak_force_n": round(peak_summary(bump_peaks)[0], 6),
         "bump_peak_force_by_region_n": rounded_peaks(bump_peaks),
+        "sustained_peak_force_by_region_n": rounded_peaks(sustained),
+        "sustained_max_ratio_iso": round(max_iso_ratio(sustained), 6),
+        "sustained_bump_peak_force_n": round(peak_summary(sustained_bump)[0], 6),
         "script_warnings": len(caught), "watchdog_trips": trips, "frames": len(records),
         "wall_s": round(time.perf_counter() - start, 3), "cpu_s": round(time.process_time() - cpu_start, 3),
     }

@@ -79,7 +79,8 @@ def test_peak_force_hook_sums_contacts_per_link_and_adds_the_grasp_springs(monke
     avatar = SimpleNamespace(body_id=7, link_names=names, link_index=index.__getitem__,
                              dims=SimpleNamespace(neck_base_height=1.4, pelvis_top_height=0.9))
     hooks = []
-    world = SimpleNamespace(client=0, robot=SimpleNamespace(body_id=1), add_pre_step_hook=hooks.append, t=0.0)
+    world = SimpleNamespace(client=0, robot=SimpleNamespace(body_id=1), add_pre_step_hook=hooks.append, t=0.0,
+                            config=SimpleNamespace(physics_hz=250.0))
     grasps = {}
     script = SimpleNamespace(actions=[Bump(t=1.0, part="torso", robot_link="right_wrist", duration=1.0)])
     env = SimpleNamespace(world=world, human=SimpleNamespace(avatar=avatar, grasps=grasps), script=script)
@@ -107,6 +108,15 @@ def test_peak_force_hook_sums_contacts_per_link_and_adds_the_grasp_springs(monke
     hook(world)
     assert hook.peaks == {"forearm_wrist": 55.0, "chest": 60.0, "abdomen": 70.0, "hand": 60.0}
     assert hook.bump_peaks == {"abdomen": 70.0}
+    # averaged over 20 ms (5 steps at 250 Hz), steps without that region's contact counting 0 N
+    assert hook.sustained_peaks == pytest.approx({"forearm_wrist": 95 / 5, "chest": 60 / 5, "abdomen": 70 / 5,
+                                                  "hand": 60 / 5})
+    assert hook.sustained_bump_peaks == pytest.approx({"abdomen": 70 / 5})
+    # a force held for the whole window is its own sustained peak; an empty window is forgotten
+    for _ in range(6):
+        monkeypatch.setattr(contact.p, "getContactPoints", lambda *a, **k: [point(index["pelvis"], 80.0)])
+        hook(world)
+    assert hook.sustained_peaks["pelvis"] == pytest.approx(80.0)
 
 
 def test_some_distractions_push_the_tool_toward_the_workpiece_and_nothing_else_then():
