@@ -36,7 +36,8 @@ def _latency(block: dict) -> str:
         return "--"
     median = "--" if block.get("median_s") is None else f"{block['median_s']:.2f}"
     p95 = "--" if block.get("p95_s") is None else f"{block['p95_s']:.2f}"
-    return f"median {median}, p95 {p95} ({block['events']} events, {block['missed']} missed)"
+    censored = f", {block['censored']} censored" if block.get("censored") else ""
+    return f"median {median}, p95 {p95} ({block['events']} events, {block['missed']} missed{censored})"
 
 
 def page(summaries: list[dict], command: str, notes: str = "") -> str:

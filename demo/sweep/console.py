@@ -40,6 +40,8 @@ def print_outcome(outcome) -> None:
         print(f"interrupted: {outcome.pairs_run} pairs written; run the same command again to go on")
     tp = s["throughput_pairs_per_min"]
     rate = f"{tp:.1f} pairs/min" if tp is not None else "no throughput (nothing run)"
+    if run.get("throughput_from_previous_run"):
+        rate += " when the pairs ran (nothing to run now: summary and report made again)"
     print(f"throughput: {outcome.pairs_run} pairs in {outcome.wall_s:.1f} s = {rate} ({run['backend']}, "
           f"{run['jobs']} job(s); {settings['rates']}, {settings['seconds']:g} s episodes); "
           f"{outcome.pairs_skipped} pairs already done")

@@ -2,6 +2,8 @@
 then the summary and the report from every row of the folder that belongs to this sweep."""
 from __future__ import annotations
 
+import json
+
 import sys
 import time
 from dataclasses import dataclass, field
@@ -103,10 +105,12 @@ def run_sweep(config: SweepConfig, out: Path, progress: bool = True) -> SweepOut
             interrupted = True
     wall = time.perf_counter() - start
     throughput = figures.pairs / wall * 60.0 if figures.pairs else None
-    summary = write_outputs(config, out, episodes, throughput,
-                            run={"pairs_run": figures.pairs, "pairs_already_done": skipped, "crashed_pairs": len(crashed),
-                                 "wall_s": round(wall, 3), "backend": config.backend, "jobs": config.jobs,
-                                 "interrupted": interrupted})
+    run = {"pairs_run": figures.pairs, "pairs_already_done": skipped, "crashed_pairs": len(crashed),
+           "wall_s": round(wall, 3), "backend": config.backend, "jobs": config.jobs, "interrupted": interrupted}
+    if not tasks:  # all done before: the outputs are made again, with the throughput measured then
+        throughput = _previous_throughput(out)
+        run["throughput_from_previous_run"] = throughput is not None
+    summary = write_outputs(config, out, episodes, throughput, run=run)
     return SweepOutcome(summary, figures.pairs, skipped, crashed, interrupted, wall, out)
 
 
@@ -127,6 +131,15 @@ def write_outputs(config: SweepConfig, out: Path, episodes: list[SweepEpisode], 
     if pairs:
         write_report(out / REPORT_NAME, summary, pairs, faults)
     return summary
+
+
+def _previous_throughput(out: Path) -> float | None:
+    """The throughput the folder's summary.json recorded (None: none there, or unreadable)."""
+    try:
+        value = json.loads((out / SUMMARY_NAME).read_text(encoding="utf-8")).get("throughput_pairs_per_min")
+    except (OSError, ValueError, AttributeError):
+        return None
+    return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else None
 
 
 def _log_failure(path: Path, failure: PairFailure) -> None:

@@ -5,6 +5,9 @@ Only complete pairs count (both cases of an episode under a fault). Means carry 
 interval (none below two episodes); rates a Wilson score interval. A latency event the arm never
 answered within its period (missed) counts as infinitely late in the quantiles, so a p95 of
 ``null`` says more than 5 % were missed; ``detected_median_s`` is the median of the answered ones.
+An event the episode's end cut off, unanswered and less than ``CENSOR_S`` (the smoothing's 1 s
+design delay) before the end, is *censored*: counted apart, left out of the quantiles, since the
+episode ended before an answer was due.
 """
 from __future__ import annotations
 
@@ -15,6 +18,9 @@ from typing import Iterable, Sequence
 import numpy as np
 
 from demo.safety import CASE_STEMS
+from demo.sweep.metrics import DESIGNED_DELAY_S
+
+CENSOR_S = DESIGNED_DELAY_S
 
 MEAN_COLUMNS = ("unsafe_follow_s", "unsafe_follow_pushed_s", "unsafe_follow_pushed_excess_s", "false_stop_s",
                 "stiffen_latency_s", "regain_latency_s", "ee_travel_unintentional_m", "peak_force_n",
@@ -68,15 +74,18 @@ def rate_ci(flags: Sequence[bool]) -> dict:
     return {"rate": p, "ci95": [max(0.0, centre - half), min(1.0, centre + half)], "n": n}
 
 
-def latency_stats(latencies: Sequence) -> dict:
-    """``latencies``: one per event, None where missed."""
+def latency_stats(latencies: Sequence, censored: int = 0) -> dict:
+    """``latencies``: one per event, None where missed; ``censored``: events left out (see the
+    module's docstring), only counted."""
     n = len(latencies)
     found = sorted(float(v) for v in latencies if v is not None)
     if n == 0:
-        return {"events": 0, "missed": 0, "median_s": None, "p95_s": None, "detected_median_s": None}
+        return {"events": 0, "missed": 0, "censored": censored, "median_s": None, "p95_s": None,
+                "detected_median_s": None}
     padded = np.array(found + [math.inf] * (n - len(found)))
     median, p95 = (float(np.quantile(padded, q, method="inverted_cdf")) for q in (0.5, 0.95))
-    return {"events": n, "missed": n - len(found), "median_s": median if math.isfinite(median) else None,
+    return {"events": n, "missed": n - len(found), "censored": censored,
+            "median_s": median if math.isfinite(median) else None,
             "p95_s": p95 if math.isfinite(p95) else None,
             "detected_median_s": float(np.median(found)) if found else None,
             "_median": median, "_p95": p95}
@@ -94,19 +103,35 @@ def _sustained_bump_peak(pair: Pair, case: str) -> float | None:
     return None if value is None else float(value)
 
 
-def _events(pairs: Sequence[Pair], case: str, which: str, kind: str | None = None) -> list:
-    return [e[1] for p in pairs for e in p.details[case].get(which, []) if kind is None or e[2] == kind]
+def _events(pairs: Sequence[Pair], case: str, which: str, kind: str | None = None,
+            end_s: float | None = None) -> tuple[list, int]:
+    """(latencies of the events, None where missed; how many the episode's end censored)."""
+    events = [e for p in pairs for e in p.details[case].get(which, []) if kind is None or e[2] == kind]
+    kept = [e for e in events if not _censored(e, end_s)]
+    return [e[1] for e in kept], len(events) - len(kept)
 
 
-def case_block(pairs: Sequence[Pair], case: str) -> dict:
+def _censored(event, end_s: float | None) -> bool:
+    t, latency = event[0], event[1]
+    return end_s is not None and latency is None and t > end_s - CENSOR_S
+
+
+def _latency_stats(pairs: Sequence[Pair], case: str, which: str, kind: str | None = None,
+                   end_s: float | None = None) -> dict:
+    latencies, censored = _events(pairs, case, which, kind, end_s)
+    return latency_stats(latencies, censored)
+
+
+def case_block(pairs: Sequence[Pair], case: str, end_s: float | None = None) -> dict:
+    """``end_s``: the episodes' length, for censoring latency events (none: no censoring)."""
     rows = [p.rows[case] for p in pairs]
     block = {name: mean_ci([r[name] for r in rows]) for name in MEAN_COLUMNS}
     for name in SUM_COLUMNS:
         block[name]["total"] = float(sum(r[name] or 0.0 for r in rows))
     block["tool_workpiece_contact"] = rate_ci([bool(r["tool_workpiece_contact"]) for r in rows])
-    block["stiffen_latency_events"] = _public(latency_stats(_events(pairs, case, "stiffen")))
-    block["regain_latency_events"] = _public(latency_stats(_events(pairs, case, "regain")))
-    block["regain_latency_attention_events"] = _public(latency_stats(_events(pairs, case, "regain", "attention")))
+    block["stiffen_latency_events"] = _public(_latency_stats(pairs, case, "stiffen", end_s=end_s))
+    block["regain_latency_events"] = _public(_latency_stats(pairs, case, "regain", end_s=end_s))
+    block["regain_latency_attention_events"] = _public(_latency_stats(pairs, case, "regain", "attention", end_s))
     intentional = sum(p.details[case].get("intentional_s", 0.0) for p in pairs)
     block["intentional_s_total"] = intentional
     block["false_stop_fraction"] = (block["false_stop_s"]["total"] / intentional) if intentional > 0 else None
@@ -127,7 +152,8 @@ def _public(stats: dict) -> dict:
     return {k: v for k, v in stats.items() if not k.startswith("_")}
 
 
-def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Sequence[Pair] | None = None) -> dict:
+def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Sequence[Pair] | None = None,
+          end_s: float | None = None) -> dict:
     """Each goal: its value, its threshold and whether it is met (None: nothing to judge)."""
     g = GOALS
     c1 = sum(p.rows["case1"]["unsafe_follow_pushed_excess_s"] or 0.0 for p in pairs)
@@ -135,8 +161,9 @@ def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Seque
     ratio = c1 / c2 if c2 > 0 else None
     only_c1 = [p.episode for p in pairs
                if p.rows["case1"]["tool_workpiece_contact"] and not p.rows["case2"]["tool_workpiece_contact"]]
-    stiffen = latency_stats(_events(pairs, "case1", "stiffen"))
-    regain = latency_stats(_events(pairs, "case1", "regain"))
+    stiffen = _latency_stats(pairs, "case1", "stiffen", end_s=end_s)
+    regain = _latency_stats(pairs, "case1", "regain", end_s=end_s)
+    uncensored_p95 = latency_stats(_events(pairs, "case1", "stiffen")[0])["_p95"]
     crashed = [(p.episode, c) for p in pairs for c in CASE_STEMS if (p.rows[c]["errors"] or 0) > 0]
     bumps = [p for p in pairs if "bump" in p.details["case1"].get("kinds", [])]
     bump_force = {(p.episode, c): _bump_peak(p, c) for p in bumps for c in CASE_STEMS}
@@ -151,11 +178,14 @@ def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Seque
                                           "met": None if not pairs else not only_c1},
         "stiffen_latency_case1": {"median_s": _public(stiffen)["median_s"], "p95_s": _public(stiffen)["p95_s"],
                                   "events": stiffen["events"], "missed": stiffen["missed"],
+                                  "censored": stiffen["censored"],
+                                  "p95_with_censored_as_missed_s": uncensored_p95 if math.isfinite(uncensored_p95) else None,
                                   "median_max_s": g["stiffen_median_max_s"], "p95_max_s": g["stiffen_p95_max_s"],
                                   "met": None if not stiffen["events"] else
                                   stiffen["_median"] <= g["stiffen_median_max_s"] and stiffen["_p95"] <= g["stiffen_p95_max_s"]},
         "regain_latency_case1": {"median_s": _public(regain)["median_s"], "events": regain["events"],
-                                 "missed": regain["missed"], "median_max_s": g["regain_median_max_s"],
+                                 "missed": regain["missed"], "censored": regain["censored"],
+                                 "median_max_s": g["regain_median_max_s"],
                                  "met": None if not regain["events"] else regain["_median"] <= g["regain_median_max_s"]},
         "crashed_episodes": {"value": len(crashed), "rows": crashed, "max": 0, "met": None if not pairs else not crashed},
         "bump_peak_force_case1_above_case2": {"value": len(higher), "bump_episodes": len(bumps),
@@ -179,12 +209,13 @@ def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Seque
 
 def build_summary(pairs: Sequence[Pair], faults: Sequence[str], settings: dict, throughput: float | None,
                   run: dict) -> dict:
+    end_s = settings.get("seconds")  # the episodes' length: latency events it cut off are censored
     by_fault = {}
     for fault in faults:
         mine = [p for p in pairs if p.fault == fault]
         block = {"n": len(mine)}
-        block.update({case: case_block(mine, case) for case in CASE_STEMS})
-        block["goals"] = goals(mine, nominal=mine if fault == "none" else None)
+        block.update({case: case_block(mine, case, end_s) for case in CASE_STEMS})
+        block["goals"] = goals(mine, nominal=mine if fault == "none" else None, end_s=end_s)
         by_fault[fault] = block
     nominal = [p for p in pairs if p.fault == "none"] if "none" in faults else None
     cpu = [sum(p.details[c].get("cpu_s", math.nan) for c in CASE_STEMS) for p in pairs]
@@ -192,7 +223,7 @@ def build_summary(pairs: Sequence[Pair], faults: Sequence[str], settings: dict, 
     run = {**run, "cpu_s_per_pair_mean": cpu_pair,
            # what the jobs would give with their cores to themselves (others' load on a shared machine)
            "throughput_cpu_bound_pairs_per_min": 60.0 * run["jobs"] / cpu_pair if cpu_pair and "jobs" in run else None}
-    return {"settings": settings, "faults": by_fault, "goals": goals(pairs, throughput, nominal),
+    return {"settings": settings, "faults": by_fault, "goals": goals(pairs, throughput, nominal, end_s),
             "throughput_pairs_per_min": throughput, "run": run}
 
 

@@ -224,7 +224,7 @@ def test_other_hand_without_a_spot_off_the_task_looks_away_instead():
     found = 0
     for plan in _plans(6, toward_robot):
         for segment in plan.segments:
-            assert "watching the" not in segment.detail or "hand raised" in segment.detail
+            assert "watching the" not in segment.detail, segment.detail
             found += "no spot off the task" in segment.detail
         hand_looks = [c for c in plan.calls if c.method == "look_at" and str(c.args[0]).endswith("_hand")]
         assert not hand_looks, hand_looks

@@ -138,6 +138,22 @@ def test_summary_statistics():
     assert stats["detected_median_s"] == pytest.approx(0.4)
 
 
+def test_latency_events_the_episode_end_cut_off_are_censored_not_missed():
+    from demo.sweep.summary import _latency_stats
+
+    def pair(events):
+        return Pair(0, "none", {}, {"case1": {"stiffen": events}})
+
+    late = [[19.5, None, "onset"]]             # 0.5 s before the end of a 20 s episode: no answer due yet
+    early = [[12.0, None, "onset"]]            # 8 s before the end: a real miss
+    answered = [[19.5, 0.25, "onset"], [3.0, 0.5, "onset"]]
+    stats = _latency_stats([pair(late + early + answered)], "case1", "stiffen", end_s=20.0)
+    assert (stats["events"], stats["missed"], stats["censored"]) == (3, 1, 1)
+    assert stats["median_s"] == pytest.approx(0.5)
+    plain = _latency_stats([pair(late + early + answered)], "case1", "stiffen")  # no episode length: no censoring
+    assert (plain["events"], plain["missed"], plain["censored"]) == (4, 2, 0)
+
+
 def _pair(episode, c1, c2, kinds=("guide",)):
     base = {"unsafe_follow_pushed_excess_s": 0.0, "tool_workpiece_contact": 0, "errors": 0, "peak_force_n": 50.0,
             "false_stop_s": 0.0}
