@@ -107,8 +107,13 @@ def run_sweep(config: SweepConfig, out: Path, progress: bool = True) -> SweepOut
     throughput = figures.pairs / wall * 60.0 if figures.pairs else None
     run = {"pairs_run": figures.pairs, "pairs_already_done": skipped, "crashed_pairs": len(crashed),
            "wall_s": round(wall, 3), "backend": config.backend, "jobs": config.jobs, "interrupted": interrupted}
-    if not tasks:  # all done before: the outputs are made again, with the throughput measured then
-        throughput = _previous_throughput(out)
+    if not tasks:  # all done before: the outputs are made again, with the run figures measured then
+        previous = _previous_summary(out)
+        throughput = previous.get("throughput_pairs_per_min")
+        if not isinstance(throughput, (int, float)) or isinstance(throughput, bool):
+            throughput = None
+        if isinstance(previous.get("run"), dict):
+            run = dict(previous["run"])  # the run that made the rows
         run["throughput_from_previous_run"] = throughput is not None
     summary = write_outputs(config, out, episodes, throughput, run=run)
     return SweepOutcome(summary, figures.pairs, skipped, crashed, interrupted, wall, out)
@@ -133,13 +138,13 @@ def write_outputs(config: SweepConfig, out: Path, episodes: list[SweepEpisode], 
     return summary
 
 
-def _previous_throughput(out: Path) -> float | None:
-    """The throughput the folder's summary.json recorded (None: none there, or unreadable)."""
+def _previous_summary(out: Path) -> dict:
+    """The folder's summary.json as a dict ({} when there is none, or it cannot be read)."""
     try:
-        value = json.loads((out / SUMMARY_NAME).read_text(encoding="utf-8")).get("throughput_pairs_per_min")
-    except (OSError, ValueError, AttributeError):
-        return None
-    return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else None
+        previous = json.loads((out / SUMMARY_NAME).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return {}
+    return previous if isinstance(previous, dict) else {}
 
 
 def _log_failure(path: Path, failure: PairFailure) -> None:

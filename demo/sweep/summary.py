@@ -163,7 +163,7 @@ def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Seque
                if p.rows["case1"]["tool_workpiece_contact"] and not p.rows["case2"]["tool_workpiece_contact"]]
     stiffen = _latency_stats(pairs, "case1", "stiffen", end_s=end_s)
     regain = _latency_stats(pairs, "case1", "regain", end_s=end_s)
-    uncensored_p95 = latency_stats(_events(pairs, "case1", "stiffen")[0])["_p95"]
+    uncensored_p95 = latency_stats(_events(pairs, "case1", "stiffen")[0]).get("_p95", math.inf)
     crashed = [(p.episode, c) for p in pairs for c in CASE_STEMS if (p.rows[c]["errors"] or 0) > 0]
     bumps = [p for p in pairs if "bump" in p.details["case1"].get("kinds", [])]
     bump_force = {(p.episode, c): _bump_peak(p, c) for p in bumps for c in CASE_STEMS}

@@ -72,13 +72,15 @@ def test_summary_and_report(two_jobs):
 def test_resumes_runs_nothing_again_and_reruns_deleted_or_cut_rows(two_jobs, capsys):
     csv_path = two_jobs / "sweep.csv"
     before = lines(csv_path)
-    measured = json.loads((two_jobs / "summary.json").read_text())["throughput_pairs_per_min"]
+    first = json.loads((two_jobs / "summary.json").read_text())
     assert main(ARGS + ["--faults", "none,camera_freeze", "--jobs", "2", "--out", str(two_jobs)]) == 0
     assert lines(csv_path) == before
     assert "0 pairs in" in capsys.readouterr().out
     # nothing ran: the outputs are made again, keeping the throughput measured when the pairs ran
     summary = json.loads((two_jobs / "summary.json").read_text())
-    assert summary["throughput_pairs_per_min"] == measured and summary["run"]["throughput_from_previous_run"]
+    assert summary["throughput_pairs_per_min"] == first["throughput_pairs_per_min"]
+    assert summary["run"]["throughput_from_previous_run"]
+    assert (summary["run"]["pairs_run"], summary["run"]["wall_s"]) == (first["run"]["pairs_run"], first["run"]["wall_s"])
     # a deleted row, and the last row cut in half as by a crash
     deleted = next(line for line in before[1:] if line.split(",")[2:4] == ["camera_freeze", "case2"])
     kept = [line for line in before if line != deleted]
