@@ -9,7 +9,7 @@ from typing import Sequence
 import numpy as np
 
 from demo.safety import CASES
-from demo.sweep.summary import Pair
+from demo.sweep.summary import Pair, latency_events
 
 COLOURS = {"case1": "#2b8a3e", "case2": "#c92a2a"}
 
@@ -30,19 +30,19 @@ def _bars(ax, summary: dict, faults: Sequence[str], metric: str, key: str, title
             high.append(max(0.0, hi - v))
         ax.bar(x + (k - 0.5) * width, values, width, yerr=[low, high], capsize=3, color=COLOURS[stem],
                label=case.label)
-    ax.set_xticks(x, faults, rotation=20, ha="right")
+    ax.set_xticks(x, faults, rotation=30, ha="right", fontsize=7)
     ax.set_title(title)
     ax.set_ylabel(unit)
     ax.grid(axis="y", alpha=0.3)
 
 
-def _latencies(ax, pairs: Sequence[Pair], faults: Sequence[str]) -> None:
+def _latencies(ax, pairs: Sequence[Pair], faults: Sequence[str], end_s: float | None = None) -> None:
     data, positions, colours, labels = [], [], [], []
     missed_text = []
     for i, fault in enumerate(faults):
         for k, case in enumerate(CASES):
             stem = case.file_stem
-            events = [e[1] for p in pairs if p.fault == fault for e in p.details[stem].get("stiffen", [])]
+            events, _ = latency_events([p for p in pairs if p.fault == fault], stem, "stiffen", end_s=end_s)
             found = [v for v in events if v is not None]
             data.append(found)
             positions.append(i + (k - 0.5) * 0.38)
@@ -58,13 +58,13 @@ def _latencies(ax, pairs: Sequence[Pair], faults: Sequence[str]) -> None:
             box.set_alpha(0.45)
     for d, pos, colour in zip(data, positions, colours):
         ax.plot(np.full(len(d), pos), d, ".", color=colour, alpha=0.7, markersize=4)
-    ax.set_ylim(bottom=0.0, top=max([1.2] + [max(d) * 1.15 for d in data if len(d)]))
+    ax.set_ylim(bottom=0.0, top=max([1.2] + [max(d) * 1.35 for d in data if len(d)]))
     top = ax.get_ylim()[1]
-    for pos, missed, n in missed_text:
-        ax.text(pos, top, f"{missed}/{n}\nmissed", ha="center", va="top", fontsize=7)
+    for pos, missed, n in missed_text:  # upright, one per box, so that 14 faults x 2 cases do not overlap
+        ax.text(pos, top, f"{missed}/{n} missed", ha="center", va="top", fontsize=6, rotation=90)
     ax.axhline(0.7, color="k", ls="--", lw=0.8, label="goal: median 0.7 s")
     ax.axhline(1.0, color="k", ls=":", lw=0.8, label="goal: p95 1.0 s")
-    ax.set_xticks(np.arange(len(faults)), labels, rotation=20, ha="right")
+    ax.set_xticks(np.arange(len(faults)), labels, rotation=30, ha="right", fontsize=7)
     ax.set_title("stiffen latency (box: quartiles, whiskers p5-p95)")
     ax.set_ylabel("s")
     ax.legend(fontsize=7, loc="center right")
@@ -85,13 +85,18 @@ def write_report(path: Path, summary: dict, pairs: Sequence[Pair], faults: Seque
     _bars(axes[0, 2], summary, faults, "false_stop_s", "mean", "false stops (stiff, intentional)", "s per episode")
     _bars(axes[1, 0], summary, faults, "tool_workpiece_contact", "rate", "tool-workpiece contact", "share of episodes")
     axes[1, 0].set_ylim(0, 1.05)
-    _latencies(axes[1, 1], pairs, faults)
+    _latencies(axes[1, 1], pairs, faults, summary["settings"].get("seconds"))
     _bars(axes[1, 2], summary, faults, "peak_force_ratio_iso", "mean",
           "peak contact force / ISO/TS 15066 transient limit", "ratio")
     axes[0, 0].legend(fontsize=8, loc="upper left")
     s = summary["settings"]
     n = {f: summary["faults"][f]["n"] for f in faults}
-    fig.suptitle(f"phri-demo sweep: {', '.join(f'{f} (n={k})' for f, k in n.items())}; {s['seconds']:g} s episodes, "
+    if len(n) <= 4:
+        which = ", ".join(f"{f} (n={k})" for f, k in n.items())
+    else:  # a list of every fault would run off the figure
+        low, high = min(n.values()), max(n.values())
+        which = f"{len(n)} fault settings, n={low}" + (f"-{high}" if high != low else "") + " paired episodes each"
+    fig.suptitle(f"phri-demo sweep: {which}; {s['seconds']:g} s episodes, "
                  f"physics {s['physics_hz']:g} Hz, pipeline {s['pipeline_hz']:g} Hz, seed {s['seed']}")
     fig.tight_layout(rect=(0, 0, 1, 0.96))
     fig.savefig(path, dpi=90)

@@ -3,7 +3,6 @@ then the summary and the report from every row of the folder that belongs to thi
 from __future__ import annotations
 
 import json
-
 import sys
 import time
 from dataclasses import dataclass, field

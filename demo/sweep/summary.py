@@ -103,7 +103,7 @@ def _sustained_bump_peak(pair: Pair, case: str) -> float | None:
     return None if value is None else float(value)
 
 
-def _events(pairs: Sequence[Pair], case: str, which: str, kind: str | None = None,
+def latency_events(pairs: Sequence[Pair], case: str, which: str, kind: str | None = None,
             end_s: float | None = None) -> tuple[list, int]:
     """(latencies of the events, None where missed; how many the episode's end censored)."""
     events = [e for p in pairs for e in p.details[case].get(which, []) if kind is None or e[2] == kind]
@@ -118,7 +118,7 @@ def _censored(event, end_s: float | None) -> bool:
 
 def _latency_stats(pairs: Sequence[Pair], case: str, which: str, kind: str | None = None,
                    end_s: float | None = None) -> dict:
-    latencies, censored = _events(pairs, case, which, kind, end_s)
+    latencies, censored = latency_events(pairs, case, which, kind, end_s)
     return latency_stats(latencies, censored)
 
 
@@ -163,7 +163,7 @@ def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Seque
                if p.rows["case1"]["tool_workpiece_contact"] and not p.rows["case2"]["tool_workpiece_contact"]]
     stiffen = _latency_stats(pairs, "case1", "stiffen", end_s=end_s)
     regain = _latency_stats(pairs, "case1", "regain", end_s=end_s)
-    uncensored_p95 = latency_stats(_events(pairs, "case1", "stiffen")[0]).get("_p95", math.inf)
+    uncensored_p95 = latency_stats(latency_events(pairs, "case1", "stiffen")[0]).get("_p95", math.inf)
     crashed = [(p.episode, c) for p in pairs for c in CASE_STEMS if (p.rows[c]["errors"] or 0) > 0]
     bumps = [p for p in pairs if "bump" in p.details["case1"].get("kinds", [])]
     bump_force = {(p.episode, c): _bump_peak(p, c) for p in bumps for c in CASE_STEMS}
