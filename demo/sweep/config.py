@@ -103,6 +103,9 @@ def whole(option: str, value, minimum: int) -> int:
     return value
 
 
+FINGERPRINT_EPISODES = 3  # plans drawn into sweep.json's episode_config fingerprint
+
+
 @dataclass(frozen=True)
 class SweepConfig:
     episodes: int
@@ -118,16 +121,23 @@ class SweepConfig:
     @property
     def settings(self) -> dict:
         """What rows of one sweep folder must share (written to DIR/sweep.json). ``episode_config``
-        fingerprints every number the episodes are drawn with, so a folder made before one of
-        them changed is refused rather than resumed with other people in it."""
+        fingerprints every number the episodes are drawn with and the first episodes' plans (so
+        a change to the planner's code counts too); ``robot_model`` the training data the robot
+        learns from. A folder made before either changed is refused rather than resumed with
+        other people, or another robot, in its rows."""
         import hashlib
 
-        from demo.sweep.episodes import TOWARD_WORKPIECE_SHARE, episode_config
+        from demo.classifier import DEFAULT_TRAIN_CSV
+        from demo.sweep.episodes import TOWARD_WORKPIECE_SHARE, draw_episode, episode_config
 
-        draws = hashlib.sha256(repr(episode_config(self.seconds)).encode("utf-8")).hexdigest()[:16]
+        plans = [draw_episode(self.seed, i, self.seconds).plan for i in range(FINGERPRINT_EPISODES)]
+        draws = hashlib.sha256(repr((episode_config(self.seconds), plans)).encode("utf-8")).hexdigest()[:16]
+        robot = hashlib.sha256()
+        for path in (DEFAULT_TRAIN_CSV, DEFAULT_TRAIN_CSV.with_suffix(".scaling.json")):
+            robot.update(path.read_bytes() if path.is_file() else b"missing")
         return {"seed": self.seed, "seconds": self.seconds, "physics_hz": self.physics_hz,
                 "pipeline_hz": self.pipeline_hz, "video": False, "toward_workpiece_share": TOWARD_WORKPIECE_SHARE,
-                "episode_config": draws}
+                "episode_config": draws, "robot_model": robot.hexdigest()[:16]}
 
 
 def min_seconds() -> float:

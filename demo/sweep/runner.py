@@ -79,12 +79,13 @@ def run_sweep(config: SweepConfig, out: Path, progress: bool = True) -> SweepOut
     from demo.sweep.backends import run_tasks
 
     out = check_out_dir(out)
-    check_settings(out, config.settings)
+    settings = config.settings  # draws plans and reads the robot's data: once
+    check_settings(out, settings)
     done = read_rows(out / CSV_NAME)
     episodes = [draw_episode(config.seed, i, config.seconds) for i in range(config.episodes)]
     tasks = plan_tasks(config, episodes, done)
     skipped = len(episodes) * len(config.faults) - len(tasks)
-    write_settings(out, config.settings)
+    write_settings(out, settings)
     figures, crashed, interrupted = RunningFigures(), [], False
     start = time.perf_counter()
     with SweepWriter(out) as writer, tqdm(total=len(tasks), unit="pair", desc="pairs", disable=not progress,

@@ -198,3 +198,27 @@ def test_a_folder_made_with_other_episode_draws_is_refused(tmp_path, capsys):
     assert main(ARGS + ["--faults", "none", "--out", str(out)]) == 2
     err = capsys.readouterr().err
     assert "episode_config '0123456789abcdef'" in err and "seed" not in err and "choose another --out" in err
+
+
+def test_the_fingerprints_follow_the_planners_code_and_the_robots_data(tmp_path, monkeypatch, capsys):
+    """Same numbers, other plans (a change to the planner's code), or another robot: other rows."""
+    import dataclasses
+
+    from demo.sweep import episodes
+    from demo.sweep.config import SweepConfig
+
+    config = SweepConfig(episodes=2, faults=(), seed=4, seconds=6.0)
+    before = config.settings
+    real_plan = episodes.plan_episode
+    monkeypatch.setattr(episodes, "plan_episode",
+                        lambda rng, c: dataclasses.replace(real_plan(rng, c), build="female_p05"))
+    assert config.settings["episode_config"] != before["episode_config"]
+    monkeypatch.setattr(episodes, "plan_episode", real_plan)
+    assert config.settings == before
+    # a folder made with another robot's training data is refused, and says so
+    out = tmp_path / "other_robot"
+    out.mkdir()
+    (out / "sweep.json").write_text(json.dumps({**before, "robot_model": "fedcba9876543210"}))
+    (out / "sweep.csv").write_text(",".join(HEADER) + "\n")
+    assert main(ARGS + ["--faults", "none", "--out", str(out)]) == 2
+    assert "robot_model 'fedcba9876543210'" in capsys.readouterr().err
