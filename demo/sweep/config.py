@@ -129,11 +129,12 @@ class SweepConfig:
 
         from demo.classifier import DEFAULT_TRAIN_CSV
         from demo.sweep.episodes import TOWARD_WORKPIECE_SHARE, draw_episode, episode_config
+        from pipeline.datasets import scaling_path
 
         plans = [draw_episode(self.seed, i, self.seconds).plan for i in range(FINGERPRINT_EPISODES)]
         draws = hashlib.sha256(repr((episode_config(self.seconds), plans)).encode("utf-8")).hexdigest()[:16]
         robot = hashlib.sha256()
-        for path in (DEFAULT_TRAIN_CSV, DEFAULT_TRAIN_CSV.with_suffix(".scaling.json")):
+        for path in (DEFAULT_TRAIN_CSV, scaling_path(DEFAULT_TRAIN_CSV)):
             robot.update(path.read_bytes() if path.is_file() else b"missing")
         return {"seed": self.seed, "seconds": self.seconds, "physics_hz": self.physics_hz,
                 "pipeline_hz": self.pipeline_hz, "video": False, "toward_workpiece_share": TOWARD_WORKPIECE_SHARE,

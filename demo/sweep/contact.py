@@ -40,6 +40,7 @@ keep the single-step peak.
 from __future__ import annotations
 
 import math
+from collections import deque
 
 import numpy as np
 import pybullet as p
@@ -114,7 +115,7 @@ class PeakForceHook:
         self.sustained_peaks: dict[str, float] = {}
         self.sustained_bump_peaks: dict[str, float] = {}
         self._window_steps = max(1, round(SUSTAINED_WINDOW_S * world.config.physics_hz))
-        self._recent: list[dict[str, float]] = []  # the last steps' largest force per region
+        self._recent: deque[dict[str, float]] = deque(maxlen=self._window_steps)  # the last steps' forces
         self._bumps = bump_intervals(env.script)
         world.add_pre_step_hook(self)
 
@@ -122,7 +123,7 @@ class PeakForceHook:
         contacts = p.getContactPoints(bodyA=self.avatar_id, bodyB=self.robot_id, physicsClientId=self.client)
         if not contacts and not self.grasps:
             if self._recent:
-                self._remember({}, world.t)
+                self._remember({}, self._during_bump(world.t))
             return
         sums: dict[tuple[int, str], float] = {}
         torso_pose = None
@@ -145,30 +146,27 @@ class PeakForceHook:
             magnitude = math.sqrt(float(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]))
             key = (self._hand_index[hand], "hand")
             sums[key] = sums.get(key, 0.0) + magnitude
-        t = world.t
-        for peaks in (self.peaks, self.bump_peaks) if self._during_bump(t) else (self.peaks,):
-            for (_, region), force in sums.items():
-                if force > peaks.get(region, 0.0):
-                    peaks[region] = force
-        step: dict[str, float] = {}
+        step: dict[str, float] = {}  # the largest force on one link, per region
         for (_, region), force in sums.items():
             step[region] = max(step.get(region, 0.0), force)
-        self._remember(step, t)
+        during_bump = self._during_bump(world.t)
+        for peaks in (self.peaks, self.bump_peaks) if during_bump else (self.peaks,):
+            for region, force in step.items():
+                if force > peaks.get(region, 0.0):
+                    peaks[region] = force
+        self._remember(step, during_bump)
 
     def _during_bump(self, t: float) -> bool:
         return any(t0 <= t < t1 for t0, t1 in self._bumps)
 
-    def _remember(self, step: dict[str, float], t: float) -> None:
+    def _remember(self, step: dict[str, float], during_bump: bool) -> None:
         """Add one step's forces to the window and raise the sustained peaks with its mean."""
         recent = self._recent
-        recent.append(step)
-        if len(recent) > self._window_steps:
-            del recent[0]
+        recent.append(step)  # a deque of the window's length: the oldest step drops out
         if not any(recent):
             recent.clear()  # nothing in the window: stop averaging until the next contact
             return
         n = self._window_steps  # steps before the first contact count as 0 N
-        during_bump = self._during_bump(t)
         for region in {r for forces in recent for r in forces}:
             mean = sum(forces.get(region, 0.0) for forces in recent) / n
             if mean > self.sustained_peaks.get(region, 0.0):
