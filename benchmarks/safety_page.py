@@ -40,6 +40,26 @@ def _latency(block: dict) -> str:
     return f"median {median}, p95 {p95} ({block['events']} events, {block['missed']} missed{censored})"
 
 
+CAUSES = "no touch sensed / frame unperceived / smoothing window / classifier"
+
+
+def _share(block: dict, key: str) -> str:
+    return "--" if block.get(key) is None else f"{100 * block[key]:.0f} %"
+
+
+def _causes(block: dict) -> str:
+    split = block.get("false_stop_by_cause_fraction")
+    return "--" if not split else " / ".join(f"{100 * v:.0f} %" for v in split.values())
+
+
+def _goal_value(key: str, v) -> str:
+    if isinstance(v, float):
+        return f"{key} {v:.3g}"
+    if isinstance(v, dict):
+        return f"{key} (" + ", ".join(_goal_value(k, x) for k, x in v.items()) + ")"
+    return f"{key} {v}"
+
+
 def page(summaries: list[dict], command: str, notes: str = "") -> str:
     s = summaries[0]["settings"]
     out = ["# The safety stop measured: paired sweeps with and without sensor faults", "",
@@ -74,6 +94,10 @@ def _part(summary: dict) -> list[str]:
             out.append(f"| {title} | {_mean(c1.get(key))} | {_mean(c2.get(key))} |")
         share = lambda b: "--" if b.get("false_stop_fraction") is None else f"{100 * b['false_stop_fraction']:.0f} %"  # noqa: E731
         out.append(f"| false stops, share of the intentional time | {share(c1)} | {share(c2)} |")
+        if c1.get("false_stop_by_cause_fraction") is not None:
+            out.append(f"| ... of which, by cause: {CAUSES} | {_causes(c1)} | {_causes(c2)} |")
+            out.append(f"| false stops beyond the 1 s design delay, share of the intentional time | "
+                       f"{_share(c1, 'false_stop_beyond_delay_fraction')} | {_share(c2, 'false_stop_beyond_delay_fraction')} |")
         rate = lambda b: "--" if not b else f"{100 * b['rate']:.0f} % [{100 * b['ci95'][0]:.0f}, {100 * b['ci95'][1]:.0f}]"  # noqa: E731
         out.append(f"| tool hits the workpiece | {rate(c1.get('tool_workpiece_contact'))} | "
                    f"{rate(c2.get('tool_workpiece_contact'))} |")
@@ -88,7 +112,7 @@ def _part(summary: dict) -> list[str]:
     out += ["## The goals of issue 12, on these episodes", "", "| goal | measured | met |", "|---|---|---|"]
     for goal, g in summary["goals"].items():
         shown = {k: v for k, v in g.items() if k not in ("met", "episodes", "rows") and not isinstance(v, list)}
-        out.append(f"| `{goal}` | {', '.join(f'{k} {v:.3g}' if isinstance(v, float) else f'{k} {v}' for k, v in shown.items())} "
+        out.append(f"| `{goal}` | {', '.join(_goal_value(k, v) for k, v in shown.items())} "
                    f"| {'yes' if g['met'] else '**no**'} |")
     return out + [""]
 

@@ -5,9 +5,17 @@ Only complete pairs count (both cases of an episode under a fault). Means carry 
 interval (none below two episodes); rates a Wilson score interval. A latency event the arm never
 answered within its period (missed) counts as infinitely late in the quantiles, so a p95 of
 ``null`` says more than 5 % were missed; ``detected_median_s`` is the median of the answered ones.
-An event the episode's end cut off, unanswered and less than ``CENSOR_S`` (the smoothing's 1 s
-design delay) before the end, is *censored*: counted apart, left out of the quantiles, since the
-episode ended before an answer was due.
+An event whose period lasted less than ``CENSOR_S`` (the smoothing's 1 s design delay) is
+*censored*, answered or not: the episode's end, or the script's next change of intent, came
+before an answer was due. Censored events are counted apart and left out of the quantiles (all
+of them, not only the unanswered ones, which would bias the quantiles low); the goals also give
+the raw figure, every event counted and the unanswered ones as missed. Details from before the
+period length was recorded censor by the old rule (unanswered, less than ``CENSOR_S`` before the
+episode's end).
+
+False stops are also given by cause (``false_stop_by_cause_fraction``, fractions of the
+intentional time: no touch sensed, frame unperceived, smoothing window, classifier) and beyond
+the design delay (``false_stop_beyond_delay_fraction``), as :mod:`demo.sweep.metrics` defines them.
 """
 from __future__ import annotations
 
@@ -18,7 +26,7 @@ from typing import Iterable, Sequence
 import numpy as np
 
 from demo.safety import CASE_STEMS
-from demo.sweep.metrics import DESIGNED_DELAY_S
+from demo.sweep.metrics import DESIGNED_DELAY_S, FALSE_STOP_CAUSES
 
 CENSOR_S = DESIGNED_DELAY_S
 
@@ -104,15 +112,18 @@ def _sustained_bump_peak(pair: Pair, case: str) -> float | None:
 
 
 def latency_events(pairs: Sequence[Pair], case: str, which: str, kind: str | None = None,
-            end_s: float | None = None) -> tuple[list, int]:
-    """(latencies of the events, None where missed; how many the episode's end censored)."""
+                   end_s: float | None = None, censor: bool = True) -> tuple[list, int]:
+    """(latencies of the events, None where missed; how many were censored)."""
     events = [e for p in pairs for e in p.details[case].get(which, []) if kind is None or e[2] == kind]
-    kept = [e for e in events if not _censored(e, end_s)]
+    kept = [e for e in events if not (censor and _censored(e, end_s))]
     return [e[1] for e in kept], len(events) - len(kept)
 
 
 def _censored(event, end_s: float | None) -> bool:
     t, latency = event[0], event[1]
+    period = event[3] if len(event) > 3 else None
+    if period is not None:
+        return period < CENSOR_S
     return end_s is not None and latency is None and t > end_s - CENSOR_S
 
 
@@ -135,6 +146,7 @@ def case_block(pairs: Sequence[Pair], case: str, end_s: float | None = None) -> 
     intentional = sum(p.details[case].get("intentional_s", 0.0) for p in pairs)
     block["intentional_s_total"] = intentional
     block["false_stop_fraction"] = (block["false_stop_s"]["total"] / intentional) if intentional > 0 else None
+    block.update(false_stop_split(pairs, case, intentional))
     block["errors_total"] = int(sum(r["errors"] or 0 for r in rows))
     block["bump_peak_force_n"] = mean_ci([_bump_peak(p, case) for p in pairs
                                           if "bump" in p.details[case].get("kinds", [])])
@@ -146,6 +158,17 @@ def case_block(pairs: Sequence[Pair], case: str, end_s: float | None = None) -> 
     block["script_warnings_total"] = int(sum(p.details[case].get("script_warnings", 0) for p in pairs))
     block["watchdog_trips_total"] = int(sum(p.details[case].get("watchdog_trips", 0) for p in pairs))
     return block
+
+
+def false_stop_split(pairs: Sequence[Pair], case: str, intentional: float) -> dict:
+    """The false stop's causes and its part beyond the design delay, as fractions of the
+    intentional time (None from details that do not have them)."""
+    have = [p.details[case] for p in pairs if "false_stop_by_cause_s" in p.details[case]]
+    if not have or intentional <= 0 or len(have) < len(pairs):
+        return {"false_stop_by_cause_fraction": None, "false_stop_beyond_delay_fraction": None}
+    return {"false_stop_by_cause_fraction": {c: sum(d["false_stop_by_cause_s"].get(c, 0.0) for d in have) / intentional
+                                             for c in FALSE_STOP_CAUSES},
+            "false_stop_beyond_delay_fraction": sum(d["false_stop_beyond_delay_s"] for d in have) / intentional}
 
 
 def _public(stats: dict) -> dict:
@@ -163,7 +186,8 @@ def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Seque
                if p.rows["case1"]["tool_workpiece_contact"] and not p.rows["case2"]["tool_workpiece_contact"]]
     stiffen = _latency_stats(pairs, "case1", "stiffen", end_s=end_s)
     regain = _latency_stats(pairs, "case1", "regain", end_s=end_s)
-    uncensored_p95 = latency_stats(latency_events(pairs, "case1", "stiffen")[0]).get("_p95", math.inf)
+    uncensored_p95 = latency_stats(latency_events(pairs, "case1", "stiffen", censor=False)[0]).get("_p95", math.inf)
+    uncensored_regain = latency_stats(latency_events(pairs, "case1", "regain", censor=False)[0]).get("_median", math.inf)
     crashed = [(p.episode, c) for p in pairs for c in CASE_STEMS if (p.rows[c]["errors"] or 0) > 0]
     bumps = [p for p in pairs if "bump" in p.details["case1"].get("kinds", [])]
     bump_force = {(p.episode, c): _bump_peak(p, c) for p in bumps for c in CASE_STEMS}
@@ -185,6 +209,7 @@ def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Seque
                                   stiffen["_median"] <= g["stiffen_median_max_s"] and stiffen["_p95"] <= g["stiffen_p95_max_s"]},
         "regain_latency_case1": {"median_s": _public(regain)["median_s"], "events": regain["events"],
                                  "missed": regain["missed"], "censored": regain["censored"],
+                                 "median_with_censored_s": uncensored_regain if math.isfinite(uncensored_regain) else None,
                                  "median_max_s": g["regain_median_max_s"],
                                  "met": None if not regain["events"] else regain["_median"] <= g["regain_median_max_s"]},
         "crashed_episodes": {"value": len(crashed), "rows": crashed, "max": 0, "met": None if not pairs else not crashed},
@@ -198,8 +223,11 @@ def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Seque
         false_stop = sum(p.rows["case1"]["false_stop_s"] or 0.0 for p in nominal)
         intentional = sum(p.details["case1"].get("intentional_s", 0.0) for p in nominal)
         fraction = false_stop / intentional if intentional > 0 else None
+        split = false_stop_split(nominal, "case1", intentional)
         out["false_stop_fraction_case1_no_fault"] = {
             "value": fraction, "max": g["false_stop_fraction_max"],
+            "beyond_delay_value": split["false_stop_beyond_delay_fraction"],
+            "by_cause": split["false_stop_by_cause_fraction"],
             "met": None if fraction is None else fraction <= g["false_stop_fraction_max"]}
     if throughput is not None:
         out["throughput_pairs_per_min"] = {"value": throughput, "min": g["throughput_min_pairs_per_min"],

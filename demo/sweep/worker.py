@@ -92,6 +92,8 @@ def run_case(task: PairTask, case: Case, model) -> tuple[dict, dict]:
         "window": list(task.window) if task.window else None, "kinds": [s.kind for s in task.plan.segments],
         "intentional_s": round(m.intentional_s, 6), "unintentional_s": round(m.unintentional_s, 6),
         "stiffen": [e.to_list() for e in m.stiffen], "regain": [e.to_list() for e in m.regain],
+        "false_stop_by_cause_s": {k: round(v, 6) for k, v in m.false_stop_by_cause_s.items()},
+        "false_stop_beyond_delay_s": round(m.false_stop_beyond_delay_s, 6),
         "peak_force_by_region_n": rounded_peaks(peaks), "max_ratio_iso": round(max_iso_ratio(peaks), 6),
         "bump_peak_force_n": round(peak_summary(bump_peaks)[0], 6),
         "bump_peak_force_by_region_n": rounded_peaks(bump_peaks),

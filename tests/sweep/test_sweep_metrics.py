@@ -17,7 +17,7 @@ from demo.sweep.truth import Truth
 DT = 0.25
 
 
-def frames(truth, stiff=None, force=None, gamma=None, valid=None, ee_x=None):
+def frames(truth, stiff=None, force=None, gamma=None, valid=None, ee_x=None, raw=None):
     """Records from per-frame lists ('c' compliant / 's' stiff strings for ``stiff``)."""
     n = len(truth)
     stiff = stiff or "s" * n
@@ -25,9 +25,10 @@ def frames(truth, stiff=None, force=None, gamma=None, valid=None, ee_x=None):
     gamma = gamma if gamma is not None else [1.0] * n
     valid = valid if valid is not None else [True] * n
     ee_x = ee_x if ee_x is not None else [0.0] * n
+    raw = raw if raw is not None else [0] * n
     out = []
     for k in range(n):
-        out.append(FrameRecord(t=k * DT, gamma=gamma[k], d=0.5, d_dot=0.5, alpha=0.5, alpha_dot=0.5, raw=0,
+        out.append(FrameRecord(t=k * DT, gamma=gamma[k], d=0.5, d_dot=0.5, alpha=0.5, alpha_dot=0.5, raw=raw[k],
                                smoothed=0.0, intentional=False, raw_full=math.nan, intentional_full=None,
                                valid=valid[k], ground_truth=bool(truth[k]),
                                stiffness="compliant" if stiff[k] == "c" else "stiff", safety="on", ee_x_m=ee_x[k],
@@ -42,6 +43,25 @@ def test_unsafe_follow_counts_compliance_only_while_unintentional():
     assert m.unsafe_follow_s == pytest.approx(0.5)    # frames 1, 2 (frames 4, 5 are intentional)
     assert m.false_stop_s == pytest.approx(0.5)       # frames 6, 7 stiff while intentional
     assert m.intentional_s == pytest.approx(1.0) and m.unintentional_s == pytest.approx(1.0)
+
+
+def test_false_stops_split_by_cause_and_beyond_the_design_delay():
+    # intentional 0-3 s, stiff throughout: no pad yet (0-0.5 s), an invalid frame, the classifier
+    # saying yes while the window still says no, then the classifier saying no
+    truth = [1] * 12
+    gamma = [0.0, 0.0] + [1.0] * 10
+    valid = [True] * 3 + [False] + [True] * 8
+    raw = [0, 0, 0, 0, 1, 1] + [0] * 6
+    m = case_metrics(frames(truth, gamma=gamma, valid=valid, raw=raw))
+    assert m.false_stop_s == pytest.approx(3.0)
+    assert m.false_stop_by_cause_s == pytest.approx(
+        {"no_touch": 0.5, "unperceived": 0.25, "window": 0.5, "classifier": 1.75})
+    assert m.false_stop_beyond_delay_s == pytest.approx(2.0)   # 1.0-3.0 s
+    # compliant frames are no false stop, whatever their cause would be
+    partly = case_metrics(frames(truth, stiff="ss" + "c" * 10, gamma=gamma))
+    assert partly.false_stop_by_cause_s == pytest.approx(
+        {"no_touch": 0.5, "unperceived": 0.0, "window": 0.0, "classifier": 0.0})
+    assert partly.false_stop_beyond_delay_s == 0.0
 
 
 def test_pushed_needs_more_than_2_newtons():
@@ -152,6 +172,36 @@ def test_latency_events_the_episode_end_cut_off_are_censored_not_missed():
     assert stats["median_s"] == pytest.approx(0.5)
     plain = _latency_stats([pair(late + early + answered)], "case1", "stiffen")  # no episode length: no censoring
     assert (plain["events"], plain["missed"], plain["censored"]) == (4, 2, 0)
+
+
+def test_latency_events_of_periods_shorter_than_the_design_delay_are_censored_answered_or_not():
+    from demo.sweep.summary import _latency_stats
+
+    def pair(events):
+        return Pair(0, "none", {}, {"case1": {"regain": events}})
+
+    short = [[5.0, None, "touch", 0.6], [8.0, None, "touch", 0.8]]   # the script ended them within 1 s
+    quick = [[9.0, 0.25, "touch", 0.9]]                               # answered, but as short: censored too
+    long = [[2.0, None, "touch", 3.0], [12.0, 0.5, "touch", 2.0], [15.0, 0.75, "attention", 1.5],
+            [17.0, None, "touch", 2.5]]
+    stats = _latency_stats([pair(short + quick + long)], "case1", "regain", end_s=20.0)
+    assert (stats["events"], stats["missed"], stats["censored"]) == (4, 2, 3)
+    assert stats["median_s"] == pytest.approx(0.75)   # 0.5, 0.75, missed, missed
+    # the same events without the censoring: 0.25, 0.5, 0.75 and four missed: the median is missed
+    g = goals([Pair(0, "none", {"case1": {**_base_row(), "false_stop_s": 0.0}, "case2": _base_row()},
+                    {"case1": {"regain": short + quick + long, "stiffen": []}, "case2": {"regain": [], "stiffen": []}})],
+              end_s=20.0)["regain_latency_case1"]
+    assert g["median_s"] == pytest.approx(0.75) and g["censored"] == 3
+    assert g["median_with_censored_s"] is None
+    # the periods come from case_metrics: an intentional period of 0.5 s, touched throughout
+    m = case_metrics(frames([0] * 4 + [1, 1] + [0] * 4))
+    assert [(e.t, e.period_s) for e in m.regain] == [(1.0, pytest.approx(0.5))]
+    assert m.regain[0].to_list() == [1.0, None, "attention", 0.5]
+
+
+def _base_row():
+    return {"unsafe_follow_pushed_excess_s": 0.0, "tool_workpiece_contact": 0, "errors": 0, "peak_force_n": 50.0,
+            "false_stop_s": 0.0}
 
 
 def _pair(episode, c1, c2, kinds=("guide",)):
