@@ -1,6 +1,7 @@
 """``report.png``: per fault, Case 1 beside Case 2 (means with 95 % intervals): unsafe-follow time
-(all of it, and the pushed part beyond the designed delay), false stops, the tool-workpiece
-contact rate; and the distribution of the stiffen latency per fault and case."""
+(all of it, and the pushed part beyond the designed delay), false stops as a share of the
+intentional time stacked by cause, the tool-workpiece contact rate; and the distribution of the
+stiffen latency per fault and case."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -8,7 +9,8 @@ from typing import Sequence
 
 import numpy as np
 
-from demo.safety import CASES
+from demo.safety import CASE_STEMS, CASES
+from demo.sweep.metrics import FALSE_STOP_CAUSES
 from demo.sweep.summary import Pair, latency_events
 
 COLOURS = {"case1": "#2b8a3e", "case2": "#c92a2a"}
@@ -33,6 +35,32 @@ def _bars(ax, summary: dict, faults: Sequence[str], metric: str, key: str, title
     ax.set_xticks(x, faults, rotation=30, ha="right", fontsize=7)
     ax.set_title(title)
     ax.set_ylabel(unit)
+    ax.grid(axis="y", alpha=0.3)
+
+
+CAUSE_LABELS = {"no_touch": "no touch sensed", "unperceived": "frame unperceived", "window": "smoothing window",
+                "classifier": "classifier"}
+CAUSE_SHADES = (1.0, 0.7, 0.45, 0.25)  # alpha per cause, in FALSE_STOP_CAUSES order
+
+
+def _false_stop_causes(ax, summary: dict, faults: Sequence[str]) -> None:
+    """False stops as a share of the intentional time, each case's bar stacked by cause."""
+    x = np.arange(len(faults))
+    width = 0.38
+    for k, case in enumerate(CASES):
+        stem = case.file_stem
+        bottom = np.zeros(len(faults))
+        for cause, alpha in zip(FALSE_STOP_CAUSES, CAUSE_SHADES):
+            share = np.array([summary["faults"][f][stem]["false_stop_by_cause_fraction"][cause] for f in faults])
+            ax.bar(x + (k - 0.5) * width, share, width, bottom=bottom, color=COLOURS[stem], alpha=alpha,
+                   edgecolor="white", linewidth=0.5, label=CAUSE_LABELS[cause] if k == 0 else None)
+            bottom += share
+    ax.set_xticks(x, faults, rotation=30, ha="right", fontsize=7)
+    ax.set_title("false stops (stiff, intentional) by cause")
+    ax.set_ylabel("share of the intentional time")
+    ax.set_ylim(0, 1.0)
+    ax.legend(fontsize=7, loc="upper left", ncol=2, title="Case 1 (left bars; Case 2 alike, in red)",
+              title_fontsize=7)
     ax.grid(axis="y", alpha=0.3)
 
 
@@ -82,7 +110,10 @@ def write_report(path: Path, summary: dict, pairs: Sequence[Pair], faults: Seque
           "s per episode")
     _bars(axes[0, 1], summary, faults, "unsafe_follow_pushed_excess_s", "mean",
           "pushed unsafe follow beyond the 1 s designed delay", "s per episode")
-    _bars(axes[0, 2], summary, faults, "false_stop_s", "mean", "false stops (stiff, intentional)", "s per episode")
+    if all(summary["faults"][f][c].get("false_stop_by_cause_fraction") for f in faults for c in CASE_STEMS):
+        _false_stop_causes(axes[0, 2], summary, faults)
+    else:  # a sweep from before the causes were recorded
+        _bars(axes[0, 2], summary, faults, "false_stop_s", "mean", "false stops (stiff, intentional)", "s per episode")
     _bars(axes[1, 0], summary, faults, "tool_workpiece_contact", "rate", "tool-workpiece contact", "share of episodes")
     axes[1, 0].set_ylim(0, 1.05)
     _latencies(axes[1, 1], pairs, faults, summary["settings"].get("seconds"))
