@@ -269,4 +269,6 @@ def goal_lines(summary: dict) -> list[str]:
 def _short(v) -> str:
     if isinstance(v, float):
         return f"{v:.3g}"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k} {_short(x)}" for k, x in v.items()) + "}"
     return "none" if v is None else str(v)
