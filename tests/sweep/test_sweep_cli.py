@@ -64,7 +64,17 @@ def test_summary_and_report(two_jobs):
     assert summary["throughput_pairs_per_min"] > 0
     assert summary["settings"]["physics_hz"] == 250.0 and summary["settings"]["pipeline_hz"] == 4.0
     assert (two_jobs / "report.png").stat().st_size > 10_000
+    # the false stop's causes add up to it; Case 2 listens to the pads alone, so only "no touch"
+    for fault, block in summary["faults"].items():
+        for case in ("case1", "case2"):
+            causes = block[case]["false_stop_by_cause_fraction"]
+            assert sum(causes.values()) == pytest.approx(block[case]["false_stop_fraction"]), (fault, case)
+            assert 0.0 <= block[case]["false_stop_beyond_delay_fraction"] <= block[case]["false_stop_fraction"]
+        assert block["case2"]["false_stop_by_cause_fraction"]["unperceived"] == 0.0
+        assert block["case2"]["false_stop_by_cause_fraction"]["classifier"] == 0.0
     details = [json.loads(line) for line in lines(two_jobs / "sweep_details.jsonl")]
+    for d in details:  # every latency event carries the length of its period
+        assert all(len(e) == 4 and e[3] > 0 for e in d["stiffen"] + d["regain"])
     windows = {d["window"] and tuple(d["window"]) for d in details if d["fault"] == "camera_freeze"}
     assert None not in windows and len(windows) == 2  # one drawn window per episode
 
