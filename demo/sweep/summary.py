@@ -134,7 +134,8 @@ def _latency_stats(pairs: Sequence[Pair], case: str, which: str, kind: str | Non
 
 
 def case_block(pairs: Sequence[Pair], case: str, end_s: float | None = None) -> dict:
-    """``end_s``: the episodes' length, for censoring latency events (none: no censoring)."""
+    """``end_s``: the episodes' length, to censor latency events recorded without their period's
+    length (none: those are not censored; events with it are, by their period)."""
     rows = [p.rows[case] for p in pairs]
     block = {name: mean_ci([r[name] for r in rows]) for name in MEAN_COLUMNS}
     for name in SUM_COLUMNS:
@@ -237,7 +238,7 @@ def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Seque
 
 def build_summary(pairs: Sequence[Pair], faults: Sequence[str], settings: dict, throughput: float | None,
                   run: dict) -> dict:
-    end_s = settings.get("seconds")  # the episodes' length: latency events it cut off are censored
+    end_s = settings.get("seconds")  # the episodes' length: censors events of details without periods
     by_fault = {}
     for fault in faults:
         mine = [p for p in pairs if p.fault == fault]
