@@ -14,7 +14,13 @@ from __future__ import annotations
 import argparse
 import json
 import shutil
+import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from demo.sweep.metrics import FALSE_STOP_CAUSES  # noqa: E402
+from demo.sweep.summary import format_figure  # noqa: E402
 
 METRICS = (("unsafe_follow_s", "unsafe follow (s)"), ("unsafe_follow_pushed_s", "pushed unsafe follow (s)"),
            ("unsafe_follow_pushed_excess_s", "pushed, beyond the 1 s design delay (s)"),
@@ -40,7 +46,7 @@ def _latency(block: dict) -> str:
     return f"median {median}, p95 {p95} ({block['events']} events, {block['missed']} missed{censored})"
 
 
-CAUSES = "no touch sensed / frame unperceived / smoothing window / classifier"
+CAUSES = " / ".join(FALSE_STOP_CAUSES.values())
 
 
 def _share(block: dict, key: str) -> str:
@@ -50,14 +56,6 @@ def _share(block: dict, key: str) -> str:
 def _causes(block: dict) -> str:
     split = block.get("false_stop_by_cause_fraction")
     return "--" if not split else " / ".join(f"{100 * v:.0f} %" for v in split.values())
-
-
-def _goal_value(key: str, v) -> str:
-    if isinstance(v, float):
-        return f"{key} {v:.3g}"
-    if isinstance(v, dict):
-        return f"{key} (" + ", ".join(_goal_value(k, x) for k, x in v.items()) + ")"
-    return f"{key} {v}"
 
 
 def page(summaries: list[dict], command: str, notes: str = "") -> str:
@@ -92,8 +90,8 @@ def _part(summary: dict) -> list[str]:
         c1, c2 = fault["case1"], fault["case2"]
         for key, title in METRICS:
             out.append(f"| {title} | {_mean(c1.get(key))} | {_mean(c2.get(key))} |")
-        share = lambda b: "--" if b.get("false_stop_fraction") is None else f"{100 * b['false_stop_fraction']:.0f} %"  # noqa: E731
-        out.append(f"| false stops, share of the intentional time | {share(c1)} | {share(c2)} |")
+        out.append(f"| false stops, share of the intentional time | {_share(c1, 'false_stop_fraction')} | "
+                   f"{_share(c2, 'false_stop_fraction')} |")
         if c1.get("false_stop_by_cause_fraction") is not None:
             out.append(f"| ... of which, by cause: {CAUSES} | {_causes(c1)} | {_causes(c2)} |")
             out.append(f"| false stops beyond the 1 s design delay, share of the intentional time | "
@@ -112,7 +110,7 @@ def _part(summary: dict) -> list[str]:
     out += ["## The goals of issue 12, on these episodes", "", "| goal | measured | met |", "|---|---|---|"]
     for goal, g in summary["goals"].items():
         shown = {k: v for k, v in g.items() if k not in ("met", "episodes", "rows") and not isinstance(v, list)}
-        out.append(f"| `{goal}` | {', '.join(_goal_value(k, v) for k, v in shown.items())} "
+        out.append(f"| `{goal}` | {', '.join(f'{k} {format_figure(v)}' for k, v in shown.items())} "
                    f"| {'yes' if g['met'] else '**no**'} |")
     return out + [""]
 

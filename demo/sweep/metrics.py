@@ -35,7 +35,9 @@ from demo.sweep.truth import Truth, default_end_s, overlap_s
 
 PUSHED_N = 2.0
 DESIGNED_DELAY_S = 1.0
-FALSE_STOP_CAUSES = ("no_touch", "unperceived", "window", "classifier")
+# why a stiff frame did not yield, first cause first (see false_stop_cause), with its label
+FALSE_STOP_CAUSES = {"no_touch": "no touch sensed", "unperceived": "frame unperceived",
+                     "window": "smoothing window", "classifier": "classifier"}
 
 
 @dataclass(frozen=True)

@@ -32,14 +32,17 @@ def _bars(ax, summary: dict, faults: Sequence[str], metric: str, key: str, title
             high.append(max(0.0, hi - v))
         ax.bar(x + (k - 0.5) * width, values, width, yerr=[low, high], capsize=3, color=COLOURS[stem],
                label=case.label)
-    ax.set_xticks(x, faults, rotation=30, ha="right", fontsize=7)
+    _axis(ax, faults, title, unit)
+
+
+def _axis(ax, faults: Sequence[str], title: str, unit: str) -> None:
+    """A per-fault panel's ticks, title, label and grid."""
+    ax.set_xticks(np.arange(len(faults)), faults, rotation=30, ha="right", fontsize=7)
     ax.set_title(title)
     ax.set_ylabel(unit)
     ax.grid(axis="y", alpha=0.3)
 
 
-CAUSE_LABELS = {"no_touch": "no touch sensed", "unperceived": "frame unperceived", "window": "smoothing window",
-                "classifier": "classifier"}
 CAUSE_SHADES = (1.0, 0.7, 0.45, 0.25)  # alpha per cause, in FALSE_STOP_CAUSES order
 
 
@@ -50,18 +53,15 @@ def _false_stop_causes(ax, summary: dict, faults: Sequence[str]) -> None:
     for k, case in enumerate(CASES):
         stem = case.file_stem
         bottom = np.zeros(len(faults))
-        for cause, alpha in zip(FALSE_STOP_CAUSES, CAUSE_SHADES):
+        for (cause, label), alpha in zip(FALSE_STOP_CAUSES.items(), CAUSE_SHADES):
             share = np.array([summary["faults"][f][stem]["false_stop_by_cause_fraction"][cause] for f in faults])
             ax.bar(x + (k - 0.5) * width, share, width, bottom=bottom, color=COLOURS[stem], alpha=alpha,
-                   edgecolor="white", linewidth=0.5, label=CAUSE_LABELS[cause] if k == 0 else None)
+                   edgecolor="white", linewidth=0.5, label=label if k == 0 else None)
             bottom += share
-    ax.set_xticks(x, faults, rotation=30, ha="right", fontsize=7)
-    ax.set_title("false stops (stiff, intentional) by cause")
-    ax.set_ylabel("share of the intentional time")
+    _axis(ax, faults, "false stops (stiff, intentional) by cause", "share of the intentional time")
     ax.set_ylim(0, 1.0)
     ax.legend(fontsize=7, loc="upper left", ncol=2, title="Case 1 (left bars; Case 2 alike, in red)",
               title_fontsize=7)
-    ax.grid(axis="y", alpha=0.3)
 
 
 def _latencies(ax, pairs: Sequence[Pair], faults: Sequence[str], end_s: float | None = None) -> None:

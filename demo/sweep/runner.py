@@ -120,9 +120,9 @@ def run_sweep(config: SweepConfig, out: Path, progress: bool = True) -> SweepOut
 
 
 def write_outputs(config: SweepConfig, out: Path, episodes: list[SweepEpisode], throughput: float | None,
-                  run: dict, settings: dict | None = None) -> dict:
-    """``settings``: ``config.settings`` when the caller has them already (they draw plans and
-    read the robot's data)."""
+                  run: dict, settings: dict) -> dict:
+    """``settings``: ``config.settings``, computed once by the caller (they draw plans and read
+    the robot's data)."""
     from demo.recording.metrics import write_summary
     from demo.sweep.report import write_report
     from demo.sweep.summary import build_summary, pairs_from
@@ -131,7 +131,7 @@ def write_outputs(config: SweepConfig, out: Path, episodes: list[SweepEpisode], 
     faults = [c.spec for c in config.faults]
     keys = [(e.index, e.seed, f) for e in episodes for f in faults]
     pairs = pairs_from(rows, details, keys)
-    settings = {**(config.settings if settings is None else settings), "episodes": config.episodes, "faults": faults,
+    settings = {**settings, "episodes": config.episodes, "faults": faults,
                 "rates": f"physics {config.physics_hz:g} Hz, pipeline {config.pipeline_hz:g} Hz, no video"}
     summary = build_summary(pairs, faults, settings, throughput, run)
     write_summary(out / SUMMARY_NAME, summary)

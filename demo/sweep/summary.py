@@ -262,14 +262,15 @@ def goal_lines(summary: dict) -> list[str]:
     for name, goal in summary["goals"].items():
         met = {True: "met", False: "NOT met", None: "n/a"}[goal["met"]]
         shown = {k: v for k, v in goal.items() if k not in ("met", "episodes", "rows")}
-        text = ", ".join(f"{k} {_short(v)}" for k, v in shown.items())
+        text = ", ".join(f"{k} {format_figure(v)}" for k, v in shown.items())
         lines.append(f"  {name}: {met} ({text})")
     return lines
 
 
-def _short(v) -> str:
+def format_figure(v) -> str:
+    """A goal's figure in a line: 3 significant digits, nested figures in braces."""
     if isinstance(v, float):
         return f"{v:.3g}"
     if isinstance(v, dict):
-        return "{" + ", ".join(f"{k} {_short(x)}" for k, x in v.items()) + "}"
+        return "{" + ", ".join(f"{k} {format_figure(x)}" for k, x in v.items()) + "}"
     return "none" if v is None else str(v)
