@@ -38,12 +38,18 @@ class CaseConfig:
     progress: bool = True
     progress_position: int = 0
     connection_mode: str = "direct"  # "gui" for `phri-demo gui`
+    # False: perception runs on the pads alone, nothing is rendered and nobody is seen (every
+    # frame invalid). Only for a case whose decision reads the pads alone: Case 2, in sweeps.
+    camera: bool = True
 
     def __post_init__(self) -> None:
         if not isinstance(self.case, Case):
             raise ValueError(f"CaseConfig.case must be a demo.safety.Case, got {self.case!r}")
         if not self.pipeline_hz > 0 or not self.physics_hz > 0:
             raise ValueError("CaseConfig.pipeline_hz and physics_hz must be > 0")
+        if not self.camera and self.case.safety_stop:
+            raise ValueError("CaseConfig.camera=False is for Case 2 only: with the safety stop on, "
+                             "the decision needs the camera")
 
     @property
     def pipeline_period_s(self) -> float:

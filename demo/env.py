@@ -83,7 +83,7 @@ class CellEnv:
         check_targets(sensors.faults, self.world.skin.sensor_names)
         self.sensors = sensors
         self.perception = Perception(self.world, self.human.avatar,
-                                     PerceptionConfig(camera_max_age_s=2 * cfg.pipeline_period_s),
+                                     PerceptionConfig(camera_max_age_s=2 * cfg.pipeline_period_s, camera=cfg.camera),
                                      rng=np.random.default_rng(seeds["perception"]), sensors=sensors,
                                      gaze_rng=np.random.default_rng(seeds["gaze"]))
         self.recognizer = (IntentionRecognizer.from_model(self.model, compute_full=self.full is not None)
@@ -115,6 +115,9 @@ class CellEnv:
 
     def set_case(self, case: Case) -> None:
         """Switch the safety stop from the next step on (the GUI's toggle)."""
+        if case.safety_stop and not self.config.camera:
+            raise ValueError("this case runs without the camera (CaseConfig.camera=False); "
+                             "the safety stop needs it")
         self.case = case
 
     # ------------------------------------------------------------------------------------------

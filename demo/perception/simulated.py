@@ -27,6 +27,9 @@ from .gaze import GazeEstimatorConfig, SimulatedGazeEstimator
 from .pose import FACE_KEYPOINTS, KeypointTruth, PoseEstimatorConfig, SimulatedPoseEstimator
 
 
+NO_CAMERA = "no camera (the pads alone)"
+
+
 @dataclass(frozen=True)
 class PerceptionConfig:
     pose: PoseEstimatorConfig = field(default_factory=PoseEstimatorConfig)
@@ -36,6 +39,9 @@ class PerceptionConfig:
     # 2 pipeline periods for a camera frame (set by the case) and 2 refresh periods for a pad.
     camera_max_age_s: float = 0.2
     pad_max_age_s: float | None = None  # None: 2 x the skin's refresh period
+    # False: no camera at all, the pads alone (nobody seen, no gaze, nothing rendered). For a
+    # robot whose decision never reads the camera: Case 2 in sweeps (demo.sweep.worker).
+    camera: bool = True
 
 
 @dataclass(frozen=True)
@@ -105,6 +111,8 @@ class Perception:
 
     def perceive(self, frame=None) -> PerceptionFrame:
         t = self.world.t
+        if not self.config.camera:
+            return PerceptionFrame(t, [], NAN2.copy(), NAN2.copy(), self.poi_pixels(), None, refused=NO_CAMERA)
         delivered = self.sensors.push("camera", self.capture(frame), t)
         if delivered is None:  # no frame: nobody seen, no gaze
             return PerceptionFrame(t, [], NAN2.copy(), NAN2.copy(), self.poi_pixels(), None)

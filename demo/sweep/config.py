@@ -123,8 +123,9 @@ class SweepConfig:
         """What rows of one sweep folder must share (written to DIR/sweep.json). ``episode_config``
         fingerprints every number the episodes are drawn with and the first episodes' plans (so
         a change to the planner's code counts too); ``robot_model`` the training data the robot
-        learns from. A folder made before either changed is refused rather than resumed with
-        other people, or another robot, in its rows."""
+        learns from; ``case2_camera`` that Case 2 runs on its pads alone (no invalid_fraction).
+        A folder made before any changed is refused rather than resumed with other people, or
+        another robot, in its rows."""
         import hashlib
 
         from demo.classifier import DEFAULT_TRAIN_CSV
@@ -138,7 +139,7 @@ class SweepConfig:
             robot.update(path.read_bytes() if path.is_file() else b"missing")
         return {"seed": self.seed, "seconds": self.seconds, "physics_hz": self.physics_hz,
                 "pipeline_hz": self.pipeline_hz, "video": False, "toward_workpiece_share": TOWARD_WORKPIECE_SHARE,
-                "episode_config": draws, "robot_model": robot.hexdigest()[:16]}
+                "episode_config": draws, "robot_model": robot.hexdigest()[:16], "case2_camera": False}
 
 
 def min_seconds() -> float:

@@ -58,8 +58,10 @@ def run_case(task: PairTask, case: Case, model) -> tuple[dict, dict]:
 
     start, cpu_start = time.perf_counter(), time.process_time()
     faults = (parse_fault(task.fault_spec),) if task.fault_spec else ()
+    # Case 2 decides on the pads alone: it runs without the camera (nothing rendered), which
+    # leaves its arm, hence every figure of its row but invalid_fraction, as with one
     config = CaseConfig(case=case, seed=task.seed, physics_hz=task.physics_hz, pipeline_hz=task.pipeline_hz,
-                        video=None, faults=faults, progress=False)
+                        video=None, faults=faults, progress=False, camera=case.safety_stop)
     records = []
     # the scripted person warns of reaches it cannot complete: counted, not printed
     with warnings.catch_warnings(record=True) as caught:
@@ -85,7 +87,7 @@ def run_case(task: PairTask, case: Case, model) -> tuple[dict, dict]:
         "unsafe_follow_pushed_excess_s": m.unsafe_follow_pushed_excess_s, "stiffen_latency_s": m.stiffen_latency_s,
         "regain_latency_s": m.regain_latency_s, "ee_travel_unintentional_m": m.ee_travel_unintentional_m,
         "peak_force_n": peak_n, "peak_force_region": region, "peak_force_ratio_iso": ratio,
-        "invalid_fraction": m.invalid_fraction, "errors": errors,
+        "invalid_fraction": m.invalid_fraction if case.safety_stop else None, "errors": errors,
     }
     details = {
         "episode": task.episode, "seed": task.seed, "fault": task.fault, "case": case.file_stem,

@@ -98,3 +98,34 @@ def test_faults_join_through_the_config_no_monkeypatching():
     stuck = [r for r in records if 0.2 <= r.t < 1.0 - 1e-9]
     assert stuck and all(r.gamma == 1.0 and r.stiffness == "compliant" for r in stuck)
     assert all(r.fault == "pad_stuck_on:right_wrist_18_sensor@0-1" for r in stuck)
+
+
+def test_case2_without_the_camera_moves_its_arm_as_with_it_and_renders_nothing(monkeypatch):
+    """Sweeps run Case 2 on its pads alone: the same arm, touch for touch, and no frame drawn."""
+    def trace(camera: bool):
+        with CellEnv(SHORT, config(case=Case.SAFETY_OFF, camera=camera)) as env:
+            renders = []
+            real_render = env.world.camera.render
+            monkeypatch.setattr(env.world.camera, "render", lambda *a, **k: renders.append(1) or real_render(*a, **k))
+            records = [info["record"] for _, info in run(env)]
+            joints = np.array(env.world.robot.joint_states()[0])
+        return records, joints, len(renders)
+
+    with_camera, joints_with, rendered = trace(True)
+    without, joints_without, rendered_without = trace(False)
+    assert rendered == len(with_camera) and rendered_without == 0
+    assert [r.stiffness for r in without] == [r.stiffness for r in with_camera]
+    assert "compliant" in {r.stiffness for r in without}  # the grasp was felt by the pads alone
+    assert np.array_equal([r.gamma for r in without], [r.gamma for r in with_camera], equal_nan=True)
+    assert np.array_equal(np.array([(r.ee_x_m, r.ee_y_m, r.ee_z_m, r.force_n) for r in without]),
+                          np.array([(r.ee_x_m, r.ee_y_m, r.ee_z_m, r.force_n) for r in with_camera]))
+    assert np.array_equal(joints_without, joints_with)
+    assert not any(r.valid for r in without)  # nobody seen: every frame says so
+
+
+def test_only_case2_may_run_without_the_camera():
+    with pytest.raises(ValueError, match="Case 2 only"):
+        config(case=Case.SAFETY_ON, camera=False)
+    with CellEnv(SHORT, config(case=Case.SAFETY_OFF, camera=False)) as env:
+        with pytest.raises(ValueError, match="needs it"):
+            env.set_case(Case.SAFETY_ON)

@@ -47,7 +47,9 @@ def test_writes_the_csv_with_exactly_the_header_and_one_row_per_episode_fault_ca
         (e, f, c) for e in "01" for f in ("none", "camera_freeze") for c in ("case1", "case2"))
     for r in records:
         assert r["errors"] == "0" and r["tool_workpiece_contact"] in "01"
-        assert 0.0 <= float(r["invalid_fraction"]) <= 1.0 and float(r["unsafe_follow_s"]) >= 0.0
+        assert float(r["unsafe_follow_s"]) >= 0.0
+        # Case 2 runs on its pads alone (no camera): perception's share is Case 1's alone
+        assert 0.0 <= float(r["invalid_fraction"]) <= 1.0 if r["case"] == "case1" else r["invalid_fraction"] == ""
     # both cases of a pair ran the same person
     by_pair = {}
     for r in records:
