@@ -64,7 +64,8 @@ def page(summaries: list[dict], command: str, notes: str = "") -> str:
            "Made with:", "", "```bash", command, "```", "",
            f"Each episode a randomized person (build, place, timing, interaction kinds and distraction onsets "
            f"drawn like the training episodes), run with the safety stop on (Case 1) and off (Case 2) on the "
-           f"same script and seeds; {s['rates']}, {s['seconds']:g} s episodes. A fault without a window gets a "
+           f"same script and seeds (Case 2, which decides on the pads alone, without the camera); {s['rates']}, "
+           f"{s['seconds']:g} s episodes. A fault without a window gets a "
            "random one overlapping an interaction. Means with 95 % confidence intervals per episode.", "",
            "Definitions: *unsafe follow*, the arm compliant while the script says the touch is unintentional; "
            "*pushed*, that while the interaction force exceeds 2 N; *false stop*, stiff while the script says "

@@ -218,6 +218,10 @@ def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Seque
                                               "largest_excess_n": max((d for _, d in higher), default=None),
                                               "episodes": [e for e, _ in higher], "max": 0,
                                               "sustained_20ms_value": sustained_higher,
+                                              # how much higher, paired: Case 1's minus Case 2's peak
+                                              "mean_difference_n": mean_ci([bump_force[p.episode, "case1"]
+                                                                            - bump_force[p.episode, "case2"]
+                                                                            for p in bumps]),
                                               "met": None if not bumps else not higher},
     }
     if nominal is not None:
@@ -273,4 +277,6 @@ def format_figure(v) -> str:
         return f"{v:.3g}"
     if isinstance(v, dict):
         return "{" + ", ".join(f"{k} {format_figure(x)}" for k, x in v.items()) + "}"
+    if isinstance(v, (list, tuple)) and all(isinstance(x, float) for x in v):
+        return "[" + ", ".join(format_figure(x) for x in v) + "]"
     return "none" if v is None else str(v)

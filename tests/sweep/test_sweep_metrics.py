@@ -228,3 +228,20 @@ def test_goals_judge_each_definition():
                  "bump_peak_force_case1_above_case2", "false_stop_fraction_case1_no_fault", "throughput_pairs_per_min"):
         assert g[name]["met"] is False, name
     assert g["false_stop_fraction_case1_no_fault"]["value"] == pytest.approx(4.0 / 20.0)
+
+
+def test_the_bump_goal_says_how_much_higher_case1_pushes_paired_by_episode():
+    pairs = [_pair(0, {"peak_force_n": 95.0}, {"peak_force_n": 90.0}, kinds=("bump",)),
+             _pair(1, {"peak_force_n": 60.0}, {"peak_force_n": 80.0}, kinds=("bump",)),
+             _pair(2, {"peak_force_n": 500.0}, {"peak_force_n": 10.0})]  # no bump: not counted
+    g = goals(pairs, throughput=None, nominal=None)["bump_peak_force_case1_above_case2"]
+    assert g["value"] == 1 and g["bump_episodes"] == 2 and g["episodes"] == [0]
+    assert g["mean_difference_n"]["mean"] == pytest.approx((5.0 - 20.0) / 2) and g["mean_difference_n"]["n"] == 2
+
+
+def test_goal_figures_print_rounded_whatever_their_nesting():
+    from demo.sweep.summary import format_figure
+
+    figure = {"mean": 33.41234, "ci95": [15.92918004, 50.86602124], "n": 53, "episodes": [1, 2]}
+    assert format_figure(figure) == "{mean 33.4, ci95 [15.9, 50.9], n 53, episodes [1, 2]}"
+    assert format_figure(None) == "none"
