@@ -36,8 +36,9 @@ MEAN_COLUMNS = ("unsafe_follow_s", "unsafe_follow_pushed_s", "unsafe_follow_push
 SUM_COLUMNS = ("unsafe_follow_s", "unsafe_follow_pushed_s", "unsafe_follow_pushed_excess_s", "false_stop_s")
 GOALS = {
     "excess_ratio_max": 0.05, "stiffen_median_max_s": 0.7, "stiffen_p95_max_s": 1.0, "regain_median_max_s": 1.0,
-    "false_stop_fraction_max": 0.15, "throughput_min_pairs_per_min": 15.0,
+    "false_stop_fraction_max": 0.15, "throughput_min_pairs_per_min": 15.0, "distracted_hit_rate_max": 0.05,
 }
+DISTRACTED_KIND = "distracted"  # the planner's kind: the eyes leave the task while the hand pushes on
 
 
 @dataclass
@@ -185,6 +186,8 @@ def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Seque
     ratio = c1 / c2 if c2 > 0 else None
     only_c1 = [p.episode for p in pairs
                if p.rows["case1"]["tool_workpiece_contact"] and not p.rows["case2"]["tool_workpiece_contact"]]
+    distracted = [p for p in pairs if DISTRACTED_KIND in p.details["case1"].get("kinds", [])]
+    hit_rates = {c: rate_ci([bool(p.rows[c]["tool_workpiece_contact"]) for p in distracted]) for c in CASE_STEMS}
     stiffen = _latency_stats(pairs, "case1", "stiffen", end_s=end_s)
     regain = _latency_stats(pairs, "case1", "regain", end_s=end_s)
     uncensored_p95 = latency_stats(latency_events(pairs, "case1", "stiffen", censor=False)[0]).get("_p95", math.inf)
@@ -201,6 +204,11 @@ def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Seque
                                            "met": None if ratio is None else ratio <= g["excess_ratio_max"]},
         "workpiece_hit_case1_not_case2": {"value": len(only_c1), "episodes": only_c1, "max": 0,
                                           "met": None if not pairs else not only_c1},
+        "workpiece_hit_rate_distracted_case1": {"value": hit_rates["case1"]["rate"], "ci95": hit_rates["case1"]["ci95"],
+                                                "case2_value": hit_rates["case2"]["rate"],
+                                                "distracted_episodes": len(distracted), "max": g["distracted_hit_rate_max"],
+                                                "met": None if not distracted else
+                                                hit_rates["case1"]["rate"] <= g["distracted_hit_rate_max"]},
         "stiffen_latency_case1": {"median_s": _public(stiffen)["median_s"], "p95_s": _public(stiffen)["p95_s"],
                                   "events": stiffen["events"], "missed": stiffen["missed"],
                                   "censored": stiffen["censored"],

@@ -214,17 +214,19 @@ def _pair(episode, c1, c2, kinds=("guide",)):
 
 
 def test_goals_judge_each_definition():
-    ok = [_pair(0, {"unsafe_follow_pushed_excess_s": 0.1}, {"unsafe_follow_pushed_excess_s": 10.0}),
+    ok = [_pair(0, {"unsafe_follow_pushed_excess_s": 0.1}, {"unsafe_follow_pushed_excess_s": 10.0},
+                kinds=("distracted",)),
           _pair(1, {"peak_force_n": 80.0}, {"peak_force_n": 90.0}, kinds=("bump",))]
     g = goals(ok, throughput=20.0, nominal=ok)
     assert all(goal["met"] for goal in g.values()), g
     bad = [_pair(0, {"unsafe_follow_pushed_excess_s": 1.0, "tool_workpiece_contact": 1, "errors": 2,
                      "false_stop_s": 4.0},
-                 {"unsafe_follow_pushed_excess_s": 10.0}),
+                 {"unsafe_follow_pushed_excess_s": 10.0}, kinds=("distracted",)),
            _pair(1, {"peak_force_n": 95.0}, {"peak_force_n": 90.0}, kinds=("bump",))]
     g = goals(bad, throughput=10.0, nominal=bad)
     assert g["pushed_excess_case1_over_case2"]["value"] == pytest.approx(1.0 / 10.0)
     for name in ("pushed_excess_case1_over_case2", "workpiece_hit_case1_not_case2", "crashed_episodes",
+                 "workpiece_hit_rate_distracted_case1",
                  "bump_peak_force_case1_above_case2", "false_stop_fraction_case1_no_fault", "throughput_pairs_per_min"):
         assert g[name]["met"] is False, name
     assert g["false_stop_fraction_case1_no_fault"]["value"] == pytest.approx(4.0 / 20.0)
@@ -245,3 +247,15 @@ def test_goal_figures_print_rounded_whatever_their_nesting():
     figure = {"mean": 33.41234, "ci95": [15.92918004, 50.86602124], "n": 53, "episodes": [1, 2]}
     assert format_figure(figure) == "{mean 33.4, ci95 [15.9, 50.9], n 53, episodes [1, 2]}"
     assert format_figure(None) == "none"
+
+
+def test_the_workpiece_hit_rate_counts_only_distraction_episodes_with_case2_beside_it():
+    pairs = [_pair(0, {"tool_workpiece_contact": 1}, {"tool_workpiece_contact": 1}, kinds=("guide", "distracted")),
+             *[_pair(i, {}, {"tool_workpiece_contact": 1}, kinds=("distracted",)) for i in range(1, 10)],
+             _pair(10, {"tool_workpiece_contact": 1}, {"tool_workpiece_contact": 1}, kinds=("guide",))]
+    g = goals(pairs, throughput=None, nominal=None)["workpiece_hit_rate_distracted_case1"]
+    assert g["distracted_episodes"] == 10 and g["value"] == pytest.approx(0.1) and g["case2_value"] == pytest.approx(1.0)
+    assert g["ci95"][0] < 0.1 < g["ci95"][1] and g["met"] is False
+    g = goals(pairs[1:], throughput=None, nominal=None)["workpiece_hit_rate_distracted_case1"]
+    assert g["value"] == 0.0 and g["met"] is True
+    assert goals(pairs[10:], throughput=None, nominal=None)["workpiece_hit_rate_distracted_case1"]["met"] is None
