@@ -47,9 +47,7 @@ class CaseConfig:
             raise ValueError(f"CaseConfig.case must be a demo.safety.Case, got {self.case!r}")
         if not self.pipeline_hz > 0 or not self.physics_hz > 0:
             raise ValueError("CaseConfig.pipeline_hz and physics_hz must be > 0")
-        if not self.camera and self.case.safety_stop:
-            raise ValueError("CaseConfig.camera=False is for Case 2 only: with the safety stop on, "
-                             "the decision needs the camera")
+        check_camera(self.case, self.camera)
 
     @property
     def pipeline_period_s(self) -> float:
@@ -58,6 +56,13 @@ class CaseConfig:
     @property
     def watchdog_budget_s(self) -> float:
         return self.watchdog_s if self.watchdog_s is not None else 2.5 * self.pipeline_period_s
+
+
+def check_camera(case: Case, camera: bool) -> None:
+    """Only a case whose decision reads the pads alone (Case 2) may run without the camera."""
+    if case.safety_stop and not camera:
+        raise ValueError("CaseConfig.camera=False is for Case 2 only: with the safety stop on, "
+                         "the decision needs it (the camera)")
 
 
 @dataclass

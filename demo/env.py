@@ -32,7 +32,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from demo.case import CaseConfig, build_record, case_seeds
+from demo.case import CaseConfig, build_record, case_seeds, check_camera
 from demo.safety import Case, arm_compliant
 from pipeline.features import FrameFeatures
 from pipeline.runtime import IntentionEstimate, IntentionRecognizer
@@ -115,9 +115,7 @@ class CellEnv:
 
     def set_case(self, case: Case) -> None:
         """Switch the safety stop from the next step on (the GUI's toggle)."""
-        if case.safety_stop and not self.config.camera:
-            raise ValueError("this case runs without the camera (CaseConfig.camera=False); "
-                             "the safety stop needs it")
+        check_camera(case, self.config.camera)
         self.case = case
 
     # ------------------------------------------------------------------------------------------

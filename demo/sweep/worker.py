@@ -87,7 +87,7 @@ def run_case(task: PairTask, case: Case, model) -> tuple[dict, dict]:
         "unsafe_follow_pushed_excess_s": m.unsafe_follow_pushed_excess_s, "stiffen_latency_s": m.stiffen_latency_s,
         "regain_latency_s": m.regain_latency_s, "ee_travel_unintentional_m": m.ee_travel_unintentional_m,
         "peak_force_n": peak_n, "peak_force_region": region, "peak_force_ratio_iso": ratio,
-        "invalid_fraction": m.invalid_fraction if case.safety_stop else None, "errors": errors,
+        "invalid_fraction": m.invalid_fraction if config.camera else None, "errors": errors,
     }
     details = {
         "episode": task.episode, "seed": task.seed, "fault": task.fault, "case": case.file_stem,
