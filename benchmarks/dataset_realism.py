@@ -7,7 +7,12 @@ found; and the numbers of issue 5's closing note, kNN-11 on all five features:
 - 5-fold cross-validation on the synthetic data, frames shuffled (the paper's protocol) and
   folds grouped by episode (no touch split across folds);
 - trained on the synthetic data, tested on the paper's 3002 real frames;
-- trained on the real frames, tested on the synthetic data.
+- trained on the real frames, tested on the synthetic data;
+- a diagnostic of the gaze angle's scale, fitted on the real file itself (so a finding, never
+  a score): alpha' is scaled by the largest angle seen in each data set, which one frame sets,
+  and the unintentional touches of the two sets, mostly distractions, differ in alpha' by about
+  one factor at their median and 90th percentile. The synthetic alpha' multiplied by that
+  factor, tested on the real file again, tells how much of the sim-to-real gap that scale is.
 
     python benchmarks/dataset_realism.py [--data demo/data/default_train.csv] [--real DIR]
                                          [--png FILE] [--json FILE]
@@ -31,7 +36,7 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from pipeline.datasets import Dataset, read_dataset  # noqa: E402
+from pipeline.datasets import Dataset, companion_path, read_dataset  # noqa: E402
 from pipeline.evaluation import confusion, cross_validated_predictions, paper_shuffle_order  # noqa: E402
 from pipeline.feature_sets import DATASET_COLUMNS  # noqa: E402
 from pipeline.models import make_pipeline  # noqa: E402
@@ -68,6 +73,31 @@ def touch_summary(data: Dataset) -> dict:
             out[f"{key}_median_{name}"] = float(np.median(rows[:, column])) if len(rows) else None
             for q in (10, 90):  # the tails tell a far-hand or far-gaze class apart
                 out[f"{key}_p{q}_{name}"] = float(np.percentile(rows[:, column], q)) if len(rows) else None
+    return out
+
+
+def alpha_scale_check(synthetic: Dataset, real: Dataset, synthetic_csv: Path | None = None) -> dict:
+    """The factor between the two sets' alpha' in unintentional touches (real over synthetic, the
+    mean of the ratios at the median and the 90th percentile), and kNN-11 trained on the
+    synthetic data with its touch frames' alpha' multiplied by it, tested on the real file.
+    Fitted on the test file: a diagnostic of the scaling, not a sim-to-real score."""
+    def unintentional_alpha(data: Dataset) -> np.ndarray:
+        return data.X[(data.X[:, TS] == 1) & (data.y == 0), GA]
+
+    ours, theirs = unintentional_alpha(synthetic), unintentional_alpha(real)
+    ratios = [float(np.percentile(theirs, q) / np.percentile(ours, q)) for q in (50, 90)]
+    factor = float(np.mean(ratios))
+    X = synthetic.X.copy()
+    touch = X[:, TS] == 1
+    X[touch, GA] = np.clip(X[touch, GA] * factor, 0.0, 1.0)
+    out = {"unintentional_alpha_ratio_median": ratios[0], "unintentional_alpha_ratio_p90": ratios[1],
+           "factor": factor, "synthetic_rescaled_to_real": knn_scores(Dataset(X, synthetic.y), real)}
+    scaling = companion_path(synthetic_csv, ".scaling.json") if synthetic_csv is not None else None
+    if scaling is not None and scaling.is_file():
+        alpha_max = float(json.loads(scaling.read_text())["alpha_max_rad"])
+        # the real set's alpha_max, in the synthetic set's geometry, if the factor is all scale
+        out["alpha_max_deg"] = float(np.degrees(alpha_max))
+        out["alpha_max_deg_matching_real"] = float(np.degrees(alpha_max / factor))
     return out
 
 
@@ -129,6 +159,7 @@ def main(argv=None) -> int:
         result["real_summary"] = touch_summary(real)
         result["synthetic_to_real"] = knn_scores(synthetic, real)
         result["real_to_synthetic"] = knn_scores(real, synthetic)
+        result["alpha_scale"] = alpha_scale_check(synthetic, real, args.data)
     else:
         print(f"the paper's data is not at {real_path}: synthetic numbers only (set PHRI_WONG2023)")
     plot(synthetic, real, args.png)
@@ -155,6 +186,16 @@ def main(argv=None) -> int:
             m = result[key]
             print(f"{name:32s} {m['tp']:5d} {m['tn']:5d} {m['fp']:5d} {m['fn']:5d}  {pct(m['precision']):>9s} "
                   f"{pct(m['recall']):>7s} {pct(m['specificity']):>12s}  {pct(m['f1']):6s} {pct(m['f1_paper'])}")
+    if "alpha_scale" in result:
+        a = result["alpha_scale"]
+        m = a["synthetic_rescaled_to_real"]
+        print(f"alpha' scale (a diagnostic fitted on the real file): unintentional touches, real / synthetic "
+              f"{a['unintentional_alpha_ratio_median']:.2f} at the median, {a['unintentional_alpha_ratio_p90']:.2f} "
+              f"at p90; synthetic alpha' x {a['factor']:.2f}, tested real: F1 {pct(m['f1'])}, "
+              f"F1 (paper) {pct(m['f1_paper'])}")
+        if "alpha_max_deg" in a:
+            print(f"  as if alpha_max were {a['alpha_max_deg_matching_real']:.0f} deg, not the "
+                  f"{a['alpha_max_deg']:.1f} deg the synthetic set's largest angle gave")
     print(f"figure: {args.png}")
     if args.json:
         args.json.write_text(json.dumps(result, indent=2) + "\n")
