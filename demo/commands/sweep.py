@@ -1,7 +1,7 @@
 """`phri-demo sweep`: many randomized episodes, each with the safety stop on and off, under faults.
 
     phri-demo sweep --episodes N --faults none,camera_freeze,... --seed S --jobs J
-                    [--backend loky|ray] [--address ADDR] [--seconds 20] --out DIR
+                    [--backend loky|ray] [--address ADDR] [--seconds 20] [--pipeline-hz 4] --out DIR
 
 Writes DIR/sweep.csv (one row per episode x fault x case), DIR/summary.json (means and 95 %
 intervals per fault and case, the goals) and DIR/report.png; see demo/sweep/. Resumable: rows
@@ -11,7 +11,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-RATES = "physics 250 Hz, pipeline 4 Hz, no video: the dataset generator's rates"
+from demo.sweep.config import PHYSICS_HZ, PIPELINE_HZ
+
+RATES = f"physics {PHYSICS_HZ:g} Hz, pipeline {PIPELINE_HZ:g} Hz as the dataset generator (or --pipeline-hz), no video"
 
 
 def add_arguments(parser) -> None:
@@ -31,6 +33,9 @@ def add_arguments(parser) -> None:
                              "pad_stuck_on, pad_stuck_off, arm_bus_dead, pad_delay")
     parser.add_argument("--seed", type=int, default=0, help="sweep seed (default 0); episode i depends only on it and i")
     parser.add_argument("--seconds", type=float, default=20.0, help="length of each episode in s (default 20)")
+    parser.add_argument("--pipeline-hz", type=float, default=PIPELINE_HZ,
+                        help="frames a second the robot perceives and decides, 4 to 10 as the paper's pipeline "
+                             f"(default {PIPELINE_HZ:g}, the rate of the robot's training data; the demo runs at 10)")
     parser.add_argument("--jobs", type=int, default=1,
                         help="pairs run in parallel: worker processes, or the CPUs of the local Ray started for the run "
                              "(default 1; with --address the cluster's CPUs decide)")
@@ -48,7 +53,8 @@ def run(args) -> int:
     from demo.sweep.console import print_outcome
     from demo.sweep.runner import run_sweep
 
-    config = build_config(args.episodes, args.faults, args.seed, args.seconds, args.jobs, args.backend, args.address)
+    config = build_config(args.episodes, args.faults, args.seed, args.seconds, args.jobs, args.backend, args.address,
+                          args.pipeline_hz)
     check_out_dir(args.out)
     outcome = run_sweep(config, args.out, progress=not args.no_progress)
     print_outcome(outcome)

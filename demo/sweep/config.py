@@ -19,7 +19,8 @@ from pipeline.errors import InputError
 NO_FAULT = "none"
 BACKENDS = ("loky", "ray")
 PHYSICS_HZ = 250.0   # as the dataset generator: the lowest rate at which the stiff arm stays stable
-PIPELINE_HZ = 4.0    # the paper's camera pipeline rate, as the dataset
+PIPELINE_HZ = 4.0    # the rate the robot's training data is recorded at (the paper's, too); see --pipeline-hz
+PIPELINE_HZ_RANGE = (4.0, 10.0)  # the rates the paper's pipeline ran at, and the robot's model is made for
 # A fault named without parameters in --faults gets these (the fault classes' own defaults).
 DEFAULT_PARAMS: dict[str, tuple[str, ...]] = {
     "camera_delay": ("0.5",), "gaze_bias": ("0.5",), "keypoint_jump": ("right_wrist", "0.64"),
@@ -151,13 +152,18 @@ def min_seconds() -> float:
 
 
 def build_config(episodes, faults: str, seed, seconds, jobs, backend: str = "loky",
-                 address: str | None = None) -> SweepConfig:
+                 address: str | None = None, pipeline_hz=PIPELINE_HZ) -> SweepConfig:
     whole("--episodes", episodes, 1)
     whole("--seed", seed, 0)
     whole("--jobs", jobs, 1)
     if not isinstance(seconds, (int, float)) or not math.isfinite(seconds) or seconds < min_seconds():
         raise InputError(f"--seconds must be a number >= {min_seconds():g} (an episode long enough for one "
                          f"interaction), got {seconds!r}")
+    low, high = PIPELINE_HZ_RANGE
+    if (isinstance(pipeline_hz, bool) or not isinstance(pipeline_hz, (int, float)) or not math.isfinite(pipeline_hz)
+            or not low <= pipeline_hz <= high):
+        raise InputError(f"--pipeline-hz must be a number from {low:g} to {high:g} (the paper's pipeline rates), "
+                         f"got {pipeline_hz!r}")
     if backend not in BACKENDS:
         raise InputError(f"--backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
     if address is not None and backend != "ray":
@@ -168,7 +174,7 @@ def build_config(episodes, faults: str, seed, seconds, jobs, backend: str = "lok
         except ImportError:
             raise InputError("--backend ray: ray is not installed; pip install -e '.[cluster]'") from None
     return SweepConfig(int(episodes), parse_fault_list(faults, float(seconds)), int(seed), float(seconds),
-                       int(jobs), backend, address)
+                       int(jobs), backend, address, pipeline_hz=float(pipeline_hz))
 
 
 def check_out_dir(out: Path) -> Path:

@@ -128,6 +128,8 @@ def test_ray_backend_gives_the_local_rows(two_jobs, tmp_path):
     (["--faults", "none", "--jobs", "0"], "--jobs"),
     (["--faults", "none", "--seconds", "2"], "--seconds"),
     (["--faults", "none", "--address", "auto"], "--address"),
+    (["--faults", "none", "--pipeline-hz", "3"], "--pipeline-hz"),
+    (["--faults", "none", "--pipeline-hz", "nan"], "--pipeline-hz"),
 ])
 def test_bad_input_is_one_line_naming_the_option_and_exit_2(extra, option, tmp_path, capsys):
     assert main(ARGS + extra + ["--out", str(tmp_path / "out")]) == 2  # a later --episodes wins
@@ -148,6 +150,20 @@ def test_a_folder_with_other_settings_is_refused(two_jobs, capsys):
     assert main(["sweep", "--episodes", "2", "--seconds", "7", "--seed", "4", "--faults", "none",
                  "--no-progress", "--out", str(two_jobs)]) == 2
     assert "seconds" in capsys.readouterr().err
+
+
+def test_another_pipeline_rate_is_run_recorded_and_not_mixed_with_the_default(two_jobs, tmp_path, capsys):
+    out = tmp_path / "five"
+    assert main(ARGS + ["--episodes", "1", "--faults", "none", "--pipeline-hz", "5", "--out", str(out)]) == 0
+    assert json.loads((out / "sweep.json").read_text())["pipeline_hz"] == 5.0
+    details = [json.loads(line) for line in lines(out / "sweep_details.jsonl")]
+    default = {d["case"]: d for d in map(json.loads, lines(two_jobs / "sweep_details.jsonl"))
+               if d["episode"] == 0 and d["fault"] == "none"}
+    for d in details:  # 6 s at 5 frames a second, against 4 (both ends counted)
+        assert d["frames"] == 31 and default[d["case"]]["frames"] == 25, (d["frames"], default[d["case"]]["frames"])
+    capsys.readouterr()
+    assert main(ARGS + ["--faults", "none", "--pipeline-hz", "5", "--out", str(two_jobs)]) == 2
+    assert "pipeline_hz" in capsys.readouterr().err
 
 
 def test_a_pair_that_crashes_is_logged_not_written_and_fails_the_run(tmp_path, monkeypatch, capsys):
