@@ -23,7 +23,7 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from demo.sweep.config import build_config  # noqa: E402
+from demo.sweep.config import PHYSICS_HZ, PIPELINE_HZ, build_config  # noqa: E402
 from demo.sweep.runner import run_sweep  # noqa: E402
 
 
@@ -59,7 +59,8 @@ def main(argv=None) -> int:
                 continue
         results.append(measure(backend, args.episodes, args.seconds, args.jobs, args.faults, args.seed))
     print(f"{args.episodes} episodes x {args.faults} of {args.seconds:g} s, --jobs {args.jobs}, "
-          f"{os.cpu_count()} cores ({platform.processor() or platform.machine()}); physics 250 Hz, pipeline 4 Hz, "
+          f"{os.cpu_count()} cores ({platform.processor() or platform.machine()}); physics {PHYSICS_HZ:g} Hz, "
+          f"pipeline {PIPELINE_HZ:g} Hz, "
           "no video")
     for r in results:
         print(f"  {r['backend']:>5}: {r['pairs']} pairs in {r['wall_s']:.1f} s = {r['pairs_per_min']:.1f} pairs/min "

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from demo.sweep.config import PHYSICS_HZ, PIPELINE_HZ
 
-RATES = f"physics {PHYSICS_HZ:g} Hz, pipeline {PIPELINE_HZ:g} Hz as the dataset generator (or --pipeline-hz), no video"
+RATES = f"physics {PHYSICS_HZ:g} Hz, pipeline {PIPELINE_HZ:g} Hz unless --pipeline-hz says otherwise, no video"
 
 
 def add_arguments(parser) -> None:

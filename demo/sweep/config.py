@@ -19,8 +19,8 @@ from pipeline.errors import InputError
 NO_FAULT = "none"
 BACKENDS = ("loky", "ray")
 PHYSICS_HZ = 250.0   # as the dataset generator: the lowest rate at which the stiff arm stays stable
-PIPELINE_HZ = 4.0    # the rate the robot's training data is recorded at (the paper's, too); see --pipeline-hz
-PIPELINE_HZ_RANGE = (4.0, 10.0)  # the rates the paper's pipeline ran at, and the robot's model is made for
+PIPELINE_HZ = 4.0    # the rate the robot's training data is recorded at; 5 Hz measured in docs/safety_notes.md
+PIPELINE_HZ_RANGE = (4.0, 10.0)  # the paper's pipeline rates (the features' speed baseline keeps them comparable)
 # A fault named without parameters in --faults gets these (the fault classes' own defaults).
 DEFAULT_PARAMS: dict[str, tuple[str, ...]] = {
     "camera_delay": ("0.5",), "gaze_bias": ("0.5",), "keypoint_jump": ("right_wrist", "0.64"),

@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 from demo.cli import main
+from demo.sweep.config import PIPELINE_HZ
 from demo.sweep.files import HEADER
 
 REPO = Path(__file__).resolve().parents[2]
@@ -64,7 +65,7 @@ def test_summary_and_report(two_jobs):
     assert block["n"] == 2 and set(block) >= {"case1", "case2", "n"}
     assert set(block["case1"]["unsafe_follow_s"]) >= {"mean", "ci95"}
     assert summary["throughput_pairs_per_min"] > 0
-    assert summary["settings"]["physics_hz"] == 250.0 and summary["settings"]["pipeline_hz"] == 4.0
+    assert summary["settings"]["physics_hz"] == 250.0 and summary["settings"]["pipeline_hz"] == PIPELINE_HZ == 4.0
     assert (two_jobs / "report.png").stat().st_size > 10_000
     # the false stop's causes add up to it; Case 2 listens to the pads alone, so only "no touch"
     for fault, block in summary["faults"].items():
@@ -156,6 +157,7 @@ def test_another_pipeline_rate_is_run_recorded_and_not_mixed_with_the_default(tw
     out = tmp_path / "five"
     assert main(ARGS + ["--episodes", "1", "--faults", "none", "--pipeline-hz", "5", "--out", str(out)]) == 0
     assert json.loads((out / "sweep.json").read_text())["pipeline_hz"] == 5.0
+    assert json.loads((two_jobs / "sweep.json").read_text())["pipeline_hz"] == 4.0  # the default
     details = [json.loads(line) for line in lines(out / "sweep_details.jsonl")]
     default = {d["case"]: d for d in map(json.loads, lines(two_jobs / "sweep_details.jsonl"))
                if d["episode"] == 0 and d["fault"] == "none"}
