@@ -21,8 +21,8 @@ def realism():
 
 
 def _touch_set(rng, n=400) -> Dataset:
-    """Touch frames: intentional ones with the hand near and the gaze on the task, the others
-    with the gaze away; columns TS, HP, GA, GS, HS."""
+    """Touch frames, the hand near in all of them: intentional ones with the gaze near the task,
+    the others with it farther off; columns TS, HP, GA, GS, HS."""
     y = (np.arange(n) % 2).astype(int)
     d = rng.uniform(0.02, 0.1, n)  # the gaze alone tells them apart
     alpha = np.where(y == 1, rng.uniform(0.0, 0.25, n), rng.uniform(0.25, 0.6, n))
