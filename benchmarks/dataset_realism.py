@@ -36,10 +36,11 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from pipeline.datasets import Dataset, companion_path, read_dataset  # noqa: E402
+from pipeline.datasets import Dataset, read_dataset, scaling_path  # noqa: E402
 from pipeline.evaluation import confusion, cross_validated_predictions, paper_shuffle_order  # noqa: E402
 from pipeline.feature_sets import DATASET_COLUMNS  # noqa: E402
 from pipeline.models import make_pipeline  # noqa: E402
+from pipeline.scaling import FeatureScaling  # noqa: E402
 
 REAL_FILE = "1-Dataset_ts_hp_hs_ga_gs.csv"
 TS, HP, GA = (DATASET_COLUMNS.index(c) for c in ("TS", "HP", "GA"))
@@ -92,9 +93,9 @@ def alpha_scale_check(synthetic: Dataset, real: Dataset, synthetic_csv: Path | N
     X[touch, GA] = np.clip(X[touch, GA] * factor, 0.0, 1.0)
     out = {"unintentional_alpha_ratio_median": ratios[0], "unintentional_alpha_ratio_p90": ratios[1],
            "factor": factor, "synthetic_rescaled_to_real": knn_scores(Dataset(X, synthetic.y), real)}
-    scaling = companion_path(synthetic_csv, ".scaling.json") if synthetic_csv is not None else None
+    scaling = scaling_path(synthetic_csv) if synthetic_csv is not None else None
     if scaling is not None and scaling.is_file():
-        alpha_max = float(json.loads(scaling.read_text())["alpha_max_rad"])
+        alpha_max = FeatureScaling.load(scaling).alpha_max_rad
         # the real set's alpha_max, in the synthetic set's geometry, if the factor is all scale
         out["alpha_max_deg"] = float(np.degrees(alpha_max))
         out["alpha_max_deg_matching_real"] = float(np.degrees(alpha_max / factor))

@@ -1,13 +1,13 @@
 """The alpha' scale diagnostic of benchmarks/dataset_realism.py, on hand-made data sets."""
 import importlib.util
-import json
 import math
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from pipeline.datasets import Dataset
+from pipeline.datasets import Dataset, scaling_path
+from pipeline.scaling import FeatureScaling
 
 BENCHMARK = Path(__file__).resolve().parents[2] / "benchmarks" / "dataset_realism.py"
 
@@ -36,7 +36,7 @@ def test_the_factor_is_found_and_undoing_it_closes_the_gap(realism, tmp_path):
     X[:, 2] = np.clip(X[:, 2] * 1.4, 0.0, 1.0)   # the "real" set: the same touches, alpha' 1.4x
     real = Dataset(X, synthetic.y)
     csv = tmp_path / "train.csv"
-    csv.with_suffix(".scaling.json").write_text(json.dumps({"alpha_max_rad": 2.8}))
+    FeatureScaling(alpha_max_rad=2.8).save(scaling_path(csv))
     out = realism.alpha_scale_check(synthetic, real, csv)
     assert out["unintentional_alpha_ratio_median"] == pytest.approx(1.4, rel=1e-6)
     assert out["factor"] == pytest.approx(1.4, rel=1e-6)
