@@ -156,6 +156,11 @@ class CellEnv:
         touched = estimate.features.reduced[0] == 1.0  # gamma': a pad reads a touch (NaN: unknown)
         if compliant is None:
             compliant = arm_compliant(self.case, estimate.intentional, bool(touched))
+        if compliant and self._watchdog_due(self.world.t, estimate.valid):
+            # the watchdog would stiffen the arm before the next physics step: decide so here,
+            # so the record says what the arm does (and no stiff -> compliant -> stiff flicker)
+            compliant = False
+            self.watchdog_trips += 1
         self.world.controller.set_mode("compliant" if compliant else "stiff")
         raw_full, intentional_full = self._full_output(estimate)
         ee = self.world.pois.position("tool_tip")
@@ -196,10 +201,14 @@ class CellEnv:
 
     def _watchdog(self, world) -> None:
         """Before every physics step: no valid estimate for too long, no compliance."""
-        if (self.case.safety_stop and world.controller.mode == "compliant"
-                and world.t - self._last_valid_t > self.config.watchdog_budget_s):
+        if world.controller.mode == "compliant" and self._watchdog_due(world.t, False):
             world.controller.set_mode("stiff")
             self.watchdog_trips += 1
+
+    def _watchdog_due(self, t: float, valid_now: bool) -> bool:
+        """With the safety stop on: no valid estimate (this frame's included) for longer than
+        the budget."""
+        return self.case.safety_stop and not valid_now and t - self._last_valid_t > self.config.watchdog_budget_s
 
     def _advance(self) -> bool:
         """Physics (and video frames) up to the next pipeline frame; True when the case is over."""

@@ -46,10 +46,33 @@ LOOK_AWAY_DIRECTIONS = ("left", "right", "up", "down", "back")
 def _target(value) -> Target:
     if isinstance(value, str):
         return value
-    point = tuple(float(v) for v in np.asarray(value, dtype=float).reshape(-1))
-    if len(point) != 3:
-        raise ValueError(f"a target must be a name or a 3D point (m), got {value!r}")
+    try:
+        point = tuple(float(v) for v in np.asarray(value, dtype=float).reshape(-1))
+    except (TypeError, ValueError):
+        raise ValueError(f"a target must be a name or a 3D point (m), got {value!r}") from None
+    if len(point) != 3 or not all(math.isfinite(v) for v in point):
+        raise ValueError(f"a target must be a name or a 3D point (m) of finite numbers, got {value!r}")
     return point
+
+
+def _finite(name: str, value) -> float:
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number, got {value!r}") from None
+    if not math.isfinite(value):
+        raise ValueError(f"{name} must be a finite number, got {value}")
+    return value
+
+
+def _point_2d(name: str, xy) -> tuple[float, float]:
+    try:
+        values = tuple(np.asarray(xy, dtype=float).reshape(-1))
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: xy must be 2 numbers (m), got {xy!r}") from None
+    if len(values) != 2:
+        raise ValueError(f"{name}: xy must have 2 values, got {xy!r}")
+    return _finite(f"{name} x", values[0]), _finite(f"{name} y", values[1])
 
 
 def _hand(hand: str) -> str:
@@ -59,9 +82,16 @@ def _hand(hand: str) -> str:
 
 
 def _positive(name: str, value: float) -> float:
-    value = float(value)
+    value = _finite(name, value)
     if not value > 0:
         raise ValueError(f"{name} must be > 0, got {value}")
+    return value
+
+
+def _non_negative(name: str, value: float) -> float:
+    value = _finite(name, value)
+    if value < 0:
+        raise ValueError(f"{name} must be >= 0, got {value}")
     return value
 
 
@@ -221,15 +251,16 @@ class Script:
 
     def __post_init__(self) -> None:
         self.rng = self.seed if isinstance(self.seed, np.random.Generator) else np.random.default_rng(self.seed)
+        if isinstance(self.task_pois, str) or not all(isinstance(name, str) for name in self.task_pois):
+            raise ValueError(f"Script task_pois must be a list of point-of-interest names, got {self.task_pois!r}")
         self.task_pois = tuple(self.task_pois)
+        for name in ("variability", "reach_jitter_m", "fixation_jitter_rad"):
+            setattr(self, name, _non_negative(f"Script {name}", getattr(self, name)))
 
     # ------------------------------------------------------------------ building
     def at(self, t: float) -> "Script":
         """Place the following actions at time ``t`` (s)."""
-        t = float(t)
-        if t < 0:
-            raise ValueError(f"Script.at: time must be >= 0, got {t}")
-        self._cursor = t
+        self._cursor = _non_negative("Script.at: time (s)", t)
         return self
 
     def after(self, dt: float) -> "Script":
@@ -238,7 +269,7 @@ class Script:
 
     def end_at(self, t: float) -> "Script":
         """The scenario lasts until ``t`` (s) (default: when the last action ends)."""
-        self._end = float(t)
+        self._end = _positive("Script.end_at: time (s)", t)
         return self
 
     def _add(self, action: Action) -> "Script":
@@ -250,22 +281,17 @@ class Script:
         return tuple(float(v) for v in self.rng.normal(0.0, scale * self.variability, n))
 
     def stand_at(self, xy, yaw: float = 0.0) -> "Script":
-        xy = tuple(float(v) for v in xy)
-        if len(xy) != 2:
-            raise ValueError(f"stand_at: xy must have 2 values, got {xy}")
-        return self._add(StandAt(self._cursor, xy, float(yaw)))
+        return self._add(StandAt(self._cursor, _point_2d("stand_at", xy), _finite("stand_at yaw", yaw)))
 
     def walk_to(self, xy, yaw: float | None = None, speed: float = 0.8) -> "Script":
-        xy = tuple(float(v) for v in xy)
-        if len(xy) != 2:
-            raise ValueError(f"walk_to: xy must have 2 values, got {xy}")
-        return self._add(WalkTo(self._cursor, xy, None if yaw is None else float(yaw),
+        yaw = None if yaw is None else _finite("walk_to yaw", yaw)
+        return self._add(WalkTo(self._cursor, _point_2d("walk_to", xy), yaw,
                                 _positive("walk_to speed", speed)))
 
     def bump(self, part: str, robot_link: str, duration: float = 2.0, push_m: float = 0.08,
              force_n: float = 100.0) -> "Script":
         return self._add(Bump(self._cursor, str(part), str(robot_link), _positive("bump duration", duration),
-                              float(push_m), _positive("bump force_n", force_n)))
+                              _positive("bump push_m", push_m), _positive("bump force_n", force_n)))
 
     def rest_elbow(self, hand: str, robot_link: str, duration: float = 6.0, force_n: float = 15.0) -> "Script":
         """Rest the elbow of ``hand``'s arm on ``robot_link``, lightly (``force_n``), for ``duration`` s:
@@ -292,7 +318,7 @@ class Script:
                 raise ValueError("guide path must be a non-empty list of 3D points (m)")
         if velocity is not None:
             velocity = _target(velocity)
-        return self._add(Guide(self._cursor, _hand(hand), path, velocity, toward, float(speed),
+        return self._add(Guide(self._cursor, _hand(hand), path, velocity, toward, _positive("guide speed", speed),
                                _positive("guide duration", duration)))
 
     def release(self, hand: str, duration: float = 0.8) -> "Script":
@@ -309,7 +335,8 @@ class Script:
         if isinstance(direction, str) and direction not in LOOK_AWAY_DIRECTIONS:
             raise ValueError(f"look_away direction must be one of {LOOK_AWAY_DIRECTIONS} or an angle, "
                              f"got {direction!r}")
-        return self._add(LookAway(self._cursor, direction if isinstance(direction, str) else float(direction)))
+        return self._add(LookAway(self._cursor, direction if isinstance(direction, str)
+                                  else _finite("look_away angle (rad)", direction)))
 
     def mark(self, label: str) -> "Script":
         return self._add(Mark(self._cursor, str(label)))

@@ -104,12 +104,34 @@ def paper_shuffle_order(n: int, seed: int = PAPER_SHUFFLE_SEED) -> np.ndarray:
 def cross_validated_predictions(estimator, X, y, groups=None, folds: int = PAPER_FOLDS) -> np.ndarray:
     """Out-of-fold predictions: the paper's ``cross_val_predict(model, X, y, cv=5)`` (stratified,
     unshuffled folds over rows already shuffled), or episode-grouped folds when ``groups`` is given."""
+    check_cross_validation(estimator, y, groups, folds)
     if groups is None:
         return cross_val_predict(estimator, X, y, cv=folds)
-    n_groups = len(np.unique(groups))
-    if n_groups < folds:
-        raise InputError(f"grouped folds need at least {folds} episodes, the data has {n_groups}")
     return cross_val_predict(estimator, X, y, cv=GroupKFold(n_splits=folds), groups=groups)
+
+
+def check_cross_validation(estimator, y, groups=None, folds: int = PAPER_FOLDS) -> None:
+    """Enough data for ``folds``-fold cross-validation, said in one line (not scikit-learn's
+    traceback): each label in every fold, and for a kNN at least k rows in each training fold."""
+    y = np.asarray(y).astype(int)
+    if groups is not None:
+        n_groups = len(np.unique(groups))
+        if n_groups < folds:
+            raise InputError(f"grouped folds need at least {folds} episodes, the data has {n_groups}")
+    else:
+        counts = {int(label): int((y == label).sum()) for label in np.unique(y)}
+        if len(counts) < 2 or min(counts.values()) < folds:
+            raise InputError(f"{folds}-fold cross-validation needs at least {folds} frames of each label (0 and 1); "
+                             f"the data has {counts}")
+    final = estimator.steps[-1][1] if hasattr(estimator, "steps") else estimator
+    k = getattr(final, "n_neighbors", None)
+    if groups is None:
+        smallest_training_fold = len(y) - math.ceil(len(y) / folds)
+    else:
+        smallest_training_fold = min(len(train) for train, _ in GroupKFold(n_splits=folds).split(y, y, groups))
+    if k is not None and smallest_training_fold < k:
+        raise InputError(f"{folds}-fold cross-validation of a {k}-neighbour kNN needs {k} rows in each training "
+                         f"fold, so at least {math.ceil(k * folds / (folds - 1))} rows; the data has {len(y)}")
 
 
 # ---------------------------------------------------------------------------------------------

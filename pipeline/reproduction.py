@@ -22,7 +22,7 @@ from .evaluation import (
 from .knn import FastKNN
 from .models import KNN_NEIGHBORS, MODEL_NAMES, MODEL_TITLES, make_classifier
 from .paper_results import PAPER_FILE_FEATURES, PAPER_FILE_NAMES, PAPER_ROWS, PAPER_TABLE2, PaperRow
-from .errors import MissingInputError
+from .errors import InputError, MissingInputError
 
 
 def _fraction(percent: float | None) -> float | None:
@@ -176,8 +176,11 @@ def reproduce_tables(
         for model in models:
             if progress:
                 progress(f"{MODEL_TITLES[model]} on {path.name}")
-            pred = cross_validated_predictions(make_classifier(model), X, y,
-                                               groups if folds == "grouped" else None)
+            try:
+                pred = cross_validated_predictions(make_classifier(model), X, y,
+                                                   groups if folds == "grouped" else None)
+            except InputError as exc:
+                raise InputError(f"{path}: {exc}") from None
             counts = confusion(y, pred)
             correct[model, index] = pred == y
             paper = PAPER_ROWS[model, index]

@@ -44,8 +44,10 @@ def check_case_options(args) -> CaseOptions:
     train_data = dataset_file(args.train_data, "--train-data")
     if train_data is not None:
         from pipeline.datasets import read_dataset
+        from pipeline.model_io import check_trainable
 
-        read_dataset(train_data, sidecar=False)  # a malformed file: its line and column now
+        dataset = read_dataset(train_data, sidecar=False)  # a malformed file: its line and column now
+        check_trainable(dataset.y, "knn11", Path(train_data).name)  # too few rows, one label: now, not later
     model_file = None
     if args.model is not None:
         from pipeline.model_io import load_model

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from pipeline.errors import InputError
 from demo.commands._case_options import add_case_options, check_case_options, no_empty, run_json_fields
 
 
@@ -28,6 +29,11 @@ def run(args) -> int:
 
     specs = no_empty(tuple(n.strip() for n in args.scenarios.split(",") if n.strip()), "--scenarios")
     loaded = [scenarios.load(spec) for spec in specs]  # unknown or broken ones fail here, before anything runs
+    names = [s.name for s in loaded]
+    twice = sorted({name for name in names if names.count(name) > 1})
+    if twice:  # each scenario writes into DIR/<name>/: two of one name would overwrite each other
+        raise InputError(f"--scenarios: more than one scenario named {', '.join(map(repr, twice))}; "
+                         "each writes into its own folder by name, so rename one")
     positive(args.jobs, "--jobs")
     options = check_case_options(args)
     write_run_json(options.out, scenarios=[s.name for s in loaded], cases=["case1", "case2"],

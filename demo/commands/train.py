@@ -3,8 +3,10 @@
     phri-demo train --data CSV|default [--features SET] [--model knn11] [--scaling FILE] --out FILE
 
 ``--data default`` is the robot's committed synthetic training data. The scaling constants
-saved with the model are those the data was made with: ``--scaling FILE``, else the
-``NAME.scaling.json`` beside ``NAME.csv``, else the default constants (with a note).
+saved with the model are those the robot will scale its features with: ``--scaling FILE``, else
+the ``NAME.scaling.json`` beside ``NAME.csv``, else the default data's (the simulated features
+are computed with those), as ``run --train-data`` does, so ``--model`` and ``--train-data`` on
+the same CSV give the same robot.
 """
 from __future__ import annotations
 
@@ -22,7 +24,7 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
-    from demo.classifier import find_scaling, resolve_training_csv
+    from demo.classifier import DEFAULT_TRAIN_CSV, find_scaling, resolve_training_csv
     from pipeline.datasets import read_dataset, scaling_path, sha256_file
     from pipeline.model_io import save_model, train_model
 
@@ -33,8 +35,9 @@ def run(args) -> int:
         input_file(args.scaling, "--scaling")  # a typo must not silently store placeholder constants
     path = resolve_training_csv(dataset_file(args.data, "--data"))
     dataset = read_dataset(path, sidecar=False)
-    # --scaling, else the file beside the CSV (not the default data's: the model says what it used)
-    scaling, scaling_source = find_scaling(args.scaling, scaling_path(path))
+    # --scaling, else the file beside the CSV, else the default data's, as --train-data takes them
+    # (demo.classifier.scaling_for); the model file records which
+    scaling, scaling_source = find_scaling(args.scaling, scaling_path(path), scaling_path(DEFAULT_TRAIN_CSV))
     model = train_model(dataset, args.model, args.features, scaling, scaling_source,
                         data_name=path.name, data_sha256=sha256_file(path))
     save_model(model, args.out)

@@ -18,29 +18,55 @@ TOP_FILES = ("summary.json", "run.json", "index.html")
 CASE_FILE_PATTERNS = ("case*_frames.csv", "case*_summary.json", "case*_events.json", "case*.mp4",
                       "frames.csv", "summary.json", "timeline.png", "side_by_side.mp4", "side_by_side.gif",
                       "index.html", "run.json")
+SWEEP_FILES = ("sweep.csv", "sweep.json", "sweep_details.jsonl")
+
+
+def recorded_scenarios(out_dir: Path) -> list[str] | None:
+    """The scenario folders named by the ``run.json`` in ``out_dir``; None when there is no
+    ``run.json`` this project wrote."""
+    try:
+        doc = json.loads((Path(out_dir) / "run.json").read_text())
+    except (OSError, ValueError):
+        return None
+    if not isinstance(doc, dict) or not str(doc.get("command", "")).startswith("phri-demo"):
+        return None
+    names = doc.get("scenarios")
+    return [n for n in names if isinstance(n, str) and n and "/" not in n] if isinstance(names, list) else []
 
 
 def previous_outputs(out_dir: Path) -> list[Path]:
-    """The files of an earlier run in ``out_dir``: its top-level files and scenario folders."""
+    """The files of an earlier run in ``out_dir``: its top-level files and scenario folders (those
+    its ``run.json`` names, and any folder holding a case's frames)."""
     out_dir = Path(out_dir)
     if not out_dir.is_dir():
         return []
     found = [out_dir / name for name in TOP_FILES if (out_dir / name).is_file()]
+    named = set(recorded_scenarios(out_dir) or ())
     for folder in sorted(p for p in out_dir.iterdir() if p.is_dir()):
-        if any(folder.glob("case*_frames.csv")) or (folder / "summary.json").is_file():
+        if folder.name in named or any(folder.glob("case*_frames.csv")):
             found.append(folder)
     return found
 
 
 def prepare_output_folder(out_dir: Path, overwrite: bool) -> Path:
     """Refuse a folder with another run's outputs, or (``overwrite``) clear them; returns it.
+    Only what a run or compare of this project wrote is cleared: a folder whose top-level files
+    no ``run.json`` of ours accounts for (a sweep's, a web page's) is refused even then.
     (Whether it can be written is the command's check, after this.)"""
     out_dir = Path(out_dir)
+    sweep = [name for name in SWEEP_FILES if (out_dir / name).exists()]
+    if sweep:
+        raise InputError(f"--out {out_dir}: holds a sweep's outputs ({', '.join(sweep)}); choose another folder")
     found = previous_outputs(out_dir)
     if found and not overwrite:
         names = ", ".join(p.name for p in found[:4]) + (" ..." if len(found) > 4 else "")
         raise InputError(f"--out {out_dir}: holds another run's outputs ({names}); "
                          "choose another folder or add --overwrite to clear them first")
+    top = [p for p in found if p.is_file()]
+    if top and recorded_scenarios(out_dir) is None:
+        names = ", ".join(p.name for p in top)
+        raise InputError(f"--out {out_dir}: {names} there were not written by a `phri-demo run` or `compare` "
+                         "(no run.json of theirs), so --overwrite leaves them; choose another folder")
     for path in found:
         if path.is_dir():
             for pattern in CASE_FILE_PATTERNS:

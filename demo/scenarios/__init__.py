@@ -63,6 +63,8 @@ def load(name: str) -> Scenario:
 def _load_file(path: Path):
     if not path.is_file():
         raise InputError(f"scenario file not found: {path}")
+    if path.suffix != ".py":
+        raise InputError(f"{path}: a scenario file is Python (a .py file defining SCENARIO = Scenario(...))")
     # a module name of its own, so two files called x.py in different folders do not collide
     module_name = f"phri_scenario_{abs(hash(str(path.resolve())))}"
     spec = importlib.util.spec_from_file_location(module_name, path)
@@ -95,4 +97,24 @@ def check(scenario, stem: str, where: str) -> Scenario:
     if missing:
         raise InputError(f"{where}: its metrics {getattr(scenario.metrics, 'name', '')!r} need the marks "
                          f"{list(scenario.metrics.marks)} in the script, missing {missing}")
+    check_in_cell(scenario, script, where)
     return scenario
+
+
+def check_in_cell(scenario: Scenario, script: Script, where: str) -> None:
+    """The names a script uses mean something in the cell (robot links, points of interest, body
+    parts, the build): the person is set up in a bare world, as a run will, so a misspelled name
+    is one line now rather than an error once the output folder is written."""
+    from demo.cell.world import World, WorldConfig
+    from demo.human.person import ScriptedHuman
+    from demo.human.targets import OWN_HANDS
+
+    try:
+        with World(WorldConfig(physics_hz=250.0, static_layer=False, recolour_pads=False)) as world:
+            known = set(world.pois.names()) | set(OWN_HANDS)
+            unknown = [name for name in script.task_pois if name not in known]
+            if unknown:
+                raise ValueError(f"task_pois {unknown} are not points of interest; choose from {sorted(known)}")
+            ScriptedHuman(world, script, build=scenario.build)
+    except ValueError as exc:
+        raise InputError(f"{where}: {exc}") from None

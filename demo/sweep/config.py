@@ -182,6 +182,18 @@ def check_out_dir(out: Path) -> Path:
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise InputError(f"--out {out}: exists and is not a folder")
+    if out.is_dir():
+        from demo.runs.outputs import previous_outputs
+        from demo.sweep.files import CSV_NAME, DETAILS_NAME, REPORT_NAME, SETTINGS_NAME, SUMMARY_NAME
+
+        # a run's or compare's folder: its summary.json would be overwritten by the sweep's
+        theirs = [p.name for p in previous_outputs(out) if p.name != SUMMARY_NAME]
+        if theirs:
+            raise InputError(f"--out {out}: holds a run's outputs ({', '.join(theirs[:4])}); "
+                             "choose another folder for the sweep")
+        for name in (CSV_NAME, DETAILS_NAME, SETTINGS_NAME, SUMMARY_NAME, REPORT_NAME):
+            if (out / name).exists() and not (out / name).is_file():
+                raise InputError(f"--out {out}: {name} there is not a file; choose another folder")
     try:
         out.mkdir(parents=True, exist_ok=True)
         probe = out / f".sweep-write-test-{os.getpid()}"

@@ -25,7 +25,45 @@ def files(tmp_path):
     (tmp_path / "broken_scenario.py").write_text("raise RuntimeError('oops')\n")
     (tmp_path / "no_scenario.py").write_text("x = 1\n")
     (tmp_path / "scen_dir").mkdir()
+    (tmp_path / "twelve.csv").write_text("".join(f"{i % 2},0.{i % 9 + 1},0,0.2,0,{i % 2}\n" for i in range(12)))
+    (tmp_path / "scenario.json").write_text("{}")
+    for name, script in ODD_SCRIPTS.items():  # each a scenario whose script is wrong in one name or number
+        (tmp_path / f"{name}.py").write_text(ODD_SCENARIO.format(name=name, script=script, args=ODD_ARGS.get(name, ""),
+                                                                 build=ODD_BUILDS.get(name, "male_p50")))
+    other = tmp_path / "other"
+    other.mkdir()
+    for folder in (tmp_path, other):  # two good scenarios of one name
+        (folder / "twin.py").write_text(ODD_SCENARIO.format(name="twin", script="", args="", build="male_p50"))
     return f
+
+
+ODD_SCENARIO = """import math
+from demo.scenarios import Scenario
+from demo.script import Script
+
+
+def script(seed):
+    return (Script(seed{args}).at(0.0).stand_at((1.2, -0.3), yaw=math.radians(-171)).look_at("workpiece")
+            .at(0.3){script}.end_at(3.0))
+
+
+SCENARIO = Scenario("{name}", "odd", script, build="{build}")
+"""
+ODD_SCRIPTS = {
+    "odd_link": '.reach("right", "right_wristt")',
+    "odd_poi": '.look_at("no_such_poi")',
+    "odd_toward": '.reach("right", "right_wrist").at(1.4).grasp("right").guide("right", toward="nowhere")',
+    "odd_part": '.bump("nose_tip", "right_wrist")',
+    "odd_build": "",
+    "odd_task_pois": "",
+    "odd_nan_stand": '.stand_at((float("nan"), 0.0))',
+    "odd_inf_end": '.end_at(float("inf"))',
+    "odd_speed": '.reach("right", "right_wrist").at(1.4).grasp("right").guide("right", toward="workpiece", speed=float("nan"))',
+    "odd_push": '.bump("torso", "right_wrist", push_m=-1)',
+    "odd_variability": "",
+}
+ODD_BUILDS = {"odd_build": "giant"}
+ODD_ARGS = {"odd_task_pois": ', task_pois=("nothing",)', "odd_variability": ', variability=float("nan")'}
 
 
 CASES = [
@@ -78,6 +116,24 @@ CASES = [
     (["dataset", "--episodes", "2", "--seed", "-4", "--out", "{dir}/d.csv"], "--seed must be >= 0"),
     (["dataset", "--episodes", "2", "--out", "{dir}/nowhere/d.csv"], "the folder {dir}/nowhere does not exist"),
     (["dataset", "--episodes", "2", "--out", "{dir}/scen_dir"], "--out {dir}/scen_dir: is a folder"),
+    (["eval", "--train", "{dir}/twelve.csv"], "5-fold cross-validation of a 11-neighbour kNN needs 11 rows"),
+    (["eval", "--train", "{dir}/good.csv", "--model", "knn51"], "needs at least 51 rows"),
+    (["run", "{dir}/scenario.json", "--safety", "on", "--out", "{dir}/o"], "a scenario file is Python"),
+    (["run", "body_collision", "--safety", "on", "--out", "{dir}/o", "--train-data", "{dir}/few.csv"],
+     "few.csv: knn11 needs at least 11 rows, has 3"),
+    (["compare", "--scenarios", "{dir}/twin.py,{dir}/other/twin.py", "--out", "{dir}/o"],
+     "more than one scenario named 'twin'"),
+    (["run", "{dir}/odd_link.py", "--safety", "on", "--out", "{dir}/o"], "'right_wristt' is neither a point of interest"),
+    (["run", "{dir}/odd_poi.py", "--safety", "on", "--out", "{dir}/o"], "'no_such_poi' is neither a point of interest"),
+    (["run", "{dir}/odd_toward.py", "--safety", "on", "--out", "{dir}/o"], "'nowhere' is neither a point of interest"),
+    (["run", "{dir}/odd_part.py", "--safety", "on", "--out", "{dir}/o"], "no body part 'nose_tip'"),
+    (["run", "{dir}/odd_build.py", "--safety", "on", "--out", "{dir}/o"], "unknown body build 'giant'"),
+    (["run", "{dir}/odd_nan_stand.py", "--safety", "on", "--out", "{dir}/o"], "stand_at x must be a finite number"),
+    (["run", "{dir}/odd_inf_end.py", "--safety", "on", "--out", "{dir}/o"], "Script.end_at: time (s) must be a finite"),
+    (["run", "{dir}/odd_speed.py", "--safety", "on", "--out", "{dir}/o"], "guide speed must be a finite number"),
+    (["run", "{dir}/odd_push.py", "--safety", "on", "--out", "{dir}/o"], "bump push_m must be > 0, got -1.0"),
+    (["run", "{dir}/odd_task_pois.py", "--safety", "on", "--out", "{dir}/o"], "task_pois ['nothing'] are not points"),
+    (["run", "{dir}/odd_variability.py", "--safety", "on", "--out", "{dir}/o"], "variability must be a finite number"),
 ]
 
 

@@ -70,6 +70,45 @@ def test_a_folder_with_another_runs_outputs_is_refused_unless_overwrite(tmp_path
     assert not (out / "my_scenario" / "case2_frames.csv").exists() and (out / "notes.txt").is_file()
 
 
+def test_overwrite_clears_only_what_a_run_wrote_and_checks_the_training_data_first(tmp_path, capsys):
+    path = scenario_file(tmp_path / "s")
+    out = tmp_path / "out"
+    args = ["run", str(path), "--safety", "off", "--no-video", "--out", str(out)]
+    assert cli.main(args) == 0
+    site = out / "website"  # someone's own folder beside the outputs, with files of the same names
+    site.mkdir()
+    for name in ("summary.json", "index.html", "frames.csv"):
+        (site / name).write_text("mine")
+    few = tmp_path / "few.csv"
+    few.write_text("1,0.1,0,0.1,0,1\n0,1,0,1,0,0\n1,0.2,0,0.1,0,1\n")
+    before = sorted(p.relative_to(out) for p in out.rglob("*"))
+    assert cli.main(args + ["--overwrite", "--train-data", str(few)]) == 2  # refused before clearing anything
+    assert "knn11 needs at least 11 rows" in capsys.readouterr().err
+    assert sorted(p.relative_to(out) for p in out.rglob("*")) == before
+    assert cli.main(args + ["--overwrite"]) == 0
+    assert all((site / name).read_text() == "mine" for name in ("summary.json", "index.html", "frames.csv"))
+
+
+def test_a_sweep_and_a_run_do_not_share_a_folder(tmp_path, capsys):
+    path = scenario_file(tmp_path / "s")
+    run_out, sweep_out = tmp_path / "run", tmp_path / "sweep"
+    assert cli.main(["run", str(path), "--safety", "off", "--no-video", "--out", str(run_out)]) == 0
+    summary = (run_out / "summary.json").read_text()
+    assert cli.main(["sweep", "--episodes", "1", "--faults", "none", "--out", str(run_out), "--no-progress"]) == 2
+    assert "holds a run's outputs" in capsys.readouterr().err
+    assert (run_out / "summary.json").read_text() == summary
+    sweep_out.mkdir()
+    (sweep_out / "sweep.csv").mkdir()  # not a file
+    assert cli.main(["sweep", "--episodes", "1", "--faults", "none", "--out", str(sweep_out), "--no-progress"]) == 2
+    assert "sweep.csv there is not a file" in capsys.readouterr().err
+    (sweep_out / "sweep.csv").rmdir()
+    (sweep_out / "sweep.json").write_text("{}")
+    for extra in ([], ["--overwrite"]):  # a sweep's folder, even with --overwrite
+        assert cli.main(["run", str(path), "--safety", "off", "--no-video", "--out", str(sweep_out), *extra]) == 2
+        assert "holds a sweep's outputs (sweep.json)" in capsys.readouterr().err
+    assert (sweep_out / "sweep.json").read_text() == "{}"
+
+
 def test_a_scenario_named_unlike_its_file_fails_before_any_simulation(tmp_path, capsys):
     path = scenario_file(tmp_path, "wrong", declared="other")
     start = time.perf_counter()

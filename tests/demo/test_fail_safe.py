@@ -16,6 +16,7 @@ from demo.recording.records import read_frames_csv
 from demo.safety import Case
 from demo.scenarios import Scenario
 from demo.script import Script
+from demo.sensors.faults import parse_fault
 from pipeline.runtime import IntentionRecognizer
 
 
@@ -136,6 +137,33 @@ def test_the_watchdog_stiffens_an_arm_left_compliant_without_a_fresh_estimate():
             _, _, terminated, _, info = env.step(compliant=True)
             modes.append(env.world.controller.mode)
         assert env.watchdog_trips > 0 and modes.count("stiff") > 0.9 * len(modes)
+
+
+def test_a_frame_the_watchdog_would_stiffen_is_recorded_stiff():
+    """A frozen camera while guiding, with a classifier that trusts every touch: the smoothing
+    window's tail would keep the arm compliant for 0.5 s, the watchdog stiffens it after 0.25 s
+    (2.5 periods at 10 Hz). frames.csv must say what the arm did: stiff, not compliant."""
+    config = dict(faults=(parse_fault("camera_freeze@2.5-3.5"),))
+    with env_with(AlwaysIntentional(), **config) as env:
+        budget = env.config.watchdog_budget_s
+        records, modes = [], []
+        env.reset()
+        terminated = False
+        while not terminated:
+            _, _, terminated, _, info = env.step()
+            records.append(info["record"])
+            modes.append(env.world.controller.mode)  # just before the next frame's decision
+        trips = env.watchdog_trips
+    last_valid, overdue = -math.inf, []
+    for record in records:
+        last_valid = record.t if record.valid else last_valid
+        if record.t - last_valid > budget:
+            overdue.append(record)
+    frozen = [r for r in overdue if 2.5 <= r.t < 3.5]
+    assert frozen and all(r.stiffness == "stiff" for r in overdue)
+    assert any(r.intentional and r.gamma == 1.0 for r in frozen)  # the window alone would have yielded
+    assert trips >= sum(r.intentional and r.gamma == 1.0 for r in overdue)  # each counted
+    assert all(mode == "stiff" for mode, r in zip(modes, records) if r in overdue)
 
 
 def test_a_frozen_camera_during_the_distraction_does_not_defeat_the_stop(tmp_path):

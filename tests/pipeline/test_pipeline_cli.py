@@ -11,6 +11,7 @@ from demo import classifier as robot_model
 from pipeline.datasets import Dataset, Sidecar, write_dataset
 from pipeline.feature_sets import PAPER_FEATURE_SETS
 from pipeline.model_io import load_model
+from pipeline.scaling import FeatureScaling
 from pipeline.paper_results import PAPER_ROWS, PAPER_TABLE1
 
 # Rows that must reproduce exactly with scikit-learn 1.9 (SVM and kNN are deterministic; the
@@ -83,6 +84,17 @@ def test_train_writes_a_model_file_with_the_datas_scaling(tmp_path, capsys):
     assert model.scaling.d_max_m == 1.5 and "syn.scaling.json" in model.scaling_source
     assert model.training_data["rows"] == 200 and len(model.training_data["sha256"]) == 64
     assert "wrote" in capsys.readouterr().out
+
+
+def test_train_without_a_scaling_file_takes_the_default_datas_as_the_robot_does(tmp_path):
+    from demo.classifier import scaling_for, train_robot_model
+
+    data = synthetic_file(tmp_path / "plain.csv")
+    out = tmp_path / "model.json"
+    assert cli.main(["train", "--data", str(data), "--out", str(out)]) == 0
+    model = load_model(out)
+    assert model.scaling == scaling_for(data)[0] == train_robot_model(data).scaling
+    assert model.scaling.d_max_m != FeatureScaling().d_max_m and "default_train.scaling.json" in model.scaling_source
 
 
 def test_eval_train_test_and_cross_validation(tmp_path):
