@@ -7,6 +7,7 @@ Keys t (safety stop), h (look away / look back), b (bump), q (quit); see
 """
 from __future__ import annotations
 
+import math
 import sys
 from pipeline.errors import InputError
 
@@ -26,8 +27,17 @@ def add_arguments(parser) -> None:
 def run(args) -> int:
     from demo.gui import GuiConfig, GuiUnavailable, check_display, run_gui
 
-    if not args.pipeline_hz > 0:
+    if not (math.isfinite(args.pipeline_hz) and args.pipeline_hz > 0):
         raise InputError(f"--pipeline-hz must be > 0, got {args.pipeline_hz}")
+    from demo.commands._checks import dataset_file, non_negative_int
+
+    non_negative_int(args.seed, "--seed")
+    if args.train_data is not None and str(args.train_data) != "default":
+        from pipeline.datasets import read_dataset
+        from pipeline.model_io import check_trainable
+
+        path = dataset_file(args.train_data, "--train-data")  # the options first, then the display
+        check_trainable(read_dataset(path, sidecar=False).y, "knn11", path.name)
     try:
         check_display()  # before training: fail in a blink, not after the model is built
         from demo.classifier import train_robot_model

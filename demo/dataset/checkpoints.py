@@ -26,8 +26,16 @@ class EpisodeCheckpoints:
         self.folder = checkpoint_dir(Path(out_csv))
         self.recipe = recipe
         recipe_file = self.folder / "recipe.json"
+        if self.folder.exists() and not self.folder.is_dir():
+            raise InputError(f"{self.folder}: exists and is not a folder (it keeps finished episodes); "
+                             "move it or choose another --out")
         if recipe_file.is_file():
-            if json.loads(recipe_file.read_text()) != recipe:
+            try:
+                kept = json.loads(recipe_file.read_text())
+            except (OSError, UnicodeDecodeError, ValueError) as exc:
+                raise InputError(f"{recipe_file}: cannot read it ({exc}); delete {self.folder} to start "
+                                 "the episodes over") from None
+            if kept != recipe:
                 raise InputError(f"{self.folder} holds episodes of another recipe; delete it or choose "
                                  "another --out")
         else:
@@ -42,8 +50,12 @@ class EpisodeCheckpoints:
         path = self._path(index)
         if not path.is_file():
             return None
-        with path.open("rb") as f:
-            return pickle.load(f)
+        try:
+            with path.open("rb") as f:
+                return pickle.load(f)
+        except Exception:  # noqa: BLE001 -- a damaged file (writes are atomic, so not ours): run it again
+            path.unlink(missing_ok=True)
+            return None
 
     def save(self, index: int, recording) -> None:
         path = self._path(index)

@@ -2,6 +2,8 @@
 from __future__ import annotations
 
 import json
+import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -51,10 +53,26 @@ def run_one_case(job: CaseJob) -> tuple[str, str, dict, dict]:
     stem = job.case.file_stem
     with CaseRecorder.for_case(scenario_dir, job.case, video=config.video) as rec:
         result = run_case(scenario, config, model, full, recorder=rec)
-    summary = {**scenario.metrics(result), **fail_safe_counts(result, job.faults)}
+    summary = {**scenario_numbers(scenario, result), **fail_safe_counts(result, job.faults)}
     write_summary(scenario_dir / f"{stem}_summary.json", {scenario.name: {stem: summary}})
     (scenario_dir / f"{stem}_events.json").write_text(json.dumps(result.events, indent=2) + "\n")
     return scenario.name, stem, summary, result.events
+
+
+def scenario_numbers(scenario, result) -> dict:
+    """The scenario's own numbers for summary.json. A user's metrics function that fails, or
+    returns something other than a mapping, costs its numbers (``metrics_error`` says why and a
+    warning names it), not the case: the frames, plots and videos are already written."""
+    try:
+        numbers = scenario.metrics(result)
+        if not isinstance(numbers, Mapping):
+            raise TypeError(f"it returned a {type(numbers).__name__}, not a dict")
+        return dict(numbers)
+    except Exception as exc:  # noqa: BLE001 -- the user's function, after the simulation
+        problem = f"{type(exc).__name__}: {exc}"
+        warnings.warn(f"scenario {scenario.name!r}: its metrics failed ({problem}); summary.json has "
+                      "metrics_error instead of its numbers", stacklevel=2)
+        return {"metrics_error": problem}
 
 
 def run_one_case_in_worker(job: CaseJob):

@@ -15,6 +15,7 @@ from demo.dataset.generation import (GenerationConfig, csv_lines, episode_rows, 
                               generate_dataset, recipe_path, record_episode)
 from pipeline.datasets import read_dataset, read_sidecar, scaling_path, sidecar_path
 from pipeline.scaling import FeatureScaling
+from pipeline.errors import InputError
 
 DEFAULT = Path(__file__).resolve().parents[2] / "demo" / "data" / "default_train.csv"
 REGENERATED_EPISODES = 2
@@ -131,3 +132,19 @@ def test_a_stopped_generation_resumes_and_gives_the_same_bytes(tmp_path, monkeyp
     assert calls == [1]  # the finished episode was not run again
     assert (tmp_path / "part.csv").read_bytes() == (tmp_path / "whole.csv").read_bytes()
     assert not (tmp_path / "part.episodes").exists()
+
+
+def test_damaged_checkpoints_are_one_line_or_run_again(tmp_path):
+    from demo.dataset.checkpoints import EpisodeCheckpoints
+
+    recipe = {"seconds": 8.0, "seed": 0}
+    kept = EpisodeCheckpoints(tmp_path / "d.csv", recipe)
+    kept.save(0, {"episode": 0})
+    kept._path(1).write_bytes(b"\x80\x04not a whole pickle")  # damaged from outside
+    assert kept.load(0) == {"episode": 0} and kept.load(1) is None and not kept._path(1).exists()
+    (tmp_path / "d.episodes" / "recipe.json").write_text("{cut")
+    with pytest.raises(InputError, match=r"recipe.json: cannot read it .* delete .*d.episodes"):
+        EpisodeCheckpoints(tmp_path / "d.csv", recipe)
+    (tmp_path / "e.episodes").write_text("a file")
+    with pytest.raises(InputError, match="e.episodes: exists and is not a folder"):
+        EpisodeCheckpoints(tmp_path / "e.csv", recipe)

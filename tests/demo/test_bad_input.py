@@ -134,6 +134,8 @@ CASES = [
     (["run", "{dir}/odd_push.py", "--safety", "on", "--out", "{dir}/o"], "bump push_m must be > 0, got -1.0"),
     (["run", "{dir}/odd_task_pois.py", "--safety", "on", "--out", "{dir}/o"], "task_pois ['nothing'] are not points"),
     (["run", "{dir}/odd_variability.py", "--safety", "on", "--out", "{dir}/o"], "variability must be a finite number"),
+    (["gui", "--train-data", "{dir}/missing.csv"], "--train-data {dir}/missing.csv: file not found"),  # not "no display"
+    (["gui", "--train-data", "{dir}/one_class.csv"], "needs both labels"),
 ]
 
 

@@ -209,3 +209,16 @@ def test_workers_end_themselves_when_compare_is_killed(tmp_path):
     proc.wait()
     time.sleep(3.0)
     assert workers and not [w for w in workers if _alive(w)]
+
+
+def test_a_metrics_function_that_fails_costs_its_numbers_not_the_case(tmp_path):
+    path = tmp_path / "listed.py"
+    path.write_text("from demo.scenarios import Scenario\nfrom demo.script import Script\n"
+                    "SCENARIO = Scenario('listed', 't', lambda s: Script(s).at(0).stand_at((1.2, -0.3)).end_at(2),\n"
+                    "                    metrics=lambda case: [1, 2])\n")
+    out = tmp_path / "out"
+    with pytest.warns(UserWarning, match="its metrics failed"):
+        assert cli.main(["run", str(path), "--safety", "on", "--no-video", "--out", str(out)]) == 0
+    case = json.loads((out / "summary.json").read_text())["listed"]["case1"]
+    assert "returned a list, not a dict" in case["metrics_error"] and case["errors"] == 0
+    assert (out / "listed" / "case1_frames.csv").is_file() and (out / "listed" / "timeline.png").is_file()
