@@ -37,62 +37,22 @@ from typing import ClassVar, Sequence, Union
 
 import numpy as np
 
+from demo.script_values import finite as _finite
+from demo.script_values import non_negative as _non_negative
+from demo.script_values import point_2d as _point_2d
+from demo.script_values import positive as _positive
+from demo.script_values import target as _target
+
 Target = Union[str, tuple[float, float, float]]
 HANDS = ("left", "right")
 DEFAULT_TASK_POIS = ("tool_tip", "workpiece", "screen", "left_hand", "right_hand")
 LOOK_AWAY_DIRECTIONS = ("left", "right", "up", "down", "back")
 
 
-def _target(value) -> Target:
-    if isinstance(value, str):
-        return value
-    try:
-        point = tuple(float(v) for v in np.asarray(value, dtype=float).reshape(-1))
-    except (TypeError, ValueError):
-        raise ValueError(f"a target must be a name or a 3D point (m), got {value!r}") from None
-    if len(point) != 3 or not all(math.isfinite(v) for v in point):
-        raise ValueError(f"a target must be a name or a 3D point (m) of finite numbers, got {value!r}")
-    return point
-
-
-def _finite(name: str, value) -> float:
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(value):
-        raise ValueError(f"{name} must be a finite number, got {value}")
-    return value
-
-
-def _point_2d(name: str, xy) -> tuple[float, float]:
-    try:
-        values = tuple(np.asarray(xy, dtype=float).reshape(-1))
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: xy must be 2 numbers (m), got {xy!r}") from None
-    if len(values) != 2:
-        raise ValueError(f"{name}: xy must have 2 values, got {xy!r}")
-    return _finite(f"{name} x", values[0]), _finite(f"{name} y", values[1])
-
-
 def _hand(hand: str) -> str:
     if hand not in HANDS:
         raise ValueError(f"hand must be 'left' or 'right', got {hand!r}")
     return hand
-
-
-def _positive(name: str, value: float) -> float:
-    value = _finite(name, value)
-    if not value > 0:
-        raise ValueError(f"{name} must be > 0, got {value}")
-    return value
-
-
-def _non_negative(name: str, value: float) -> float:
-    value = _finite(name, value)
-    if value < 0:
-        raise ValueError(f"{name} must be >= 0, got {value}")
-    return value
 
 
 @dataclass(frozen=True)
