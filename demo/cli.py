@@ -1,8 +1,8 @@
 """`phri-demo`: the project's command-line tool.
 
 Each subcommand lives in its own module ``demo.commands.<name>`` exposing
-``add_arguments(parser)`` and ``run(args) -> int``; modules are imported only when their
-command runs, so `phri-demo table` never pays for PyBullet.
+``add_arguments(parser)`` and ``run(args) -> int``; their heavy imports wait until their
+command runs (importing ``demo`` imports PyBullet, quietly: see ``demo/__init__.py``).
 """
 from __future__ import annotations
 

@@ -34,9 +34,10 @@ class CaseOptions:
     video: bool
 
 
-def check_case_options(args) -> CaseOptions:
-    """Every option checked (files there and of the right kind, faults parsed, the output folder
-    free or cleared), so a mistake costs no simulation."""
+def check_case_options(args, scenarios=()) -> CaseOptions:
+    """Every option checked (files there and of the right kind, faults parsed and acting within
+    ``scenarios``, the output folder free or cleared: last, once all else holds), so a mistake
+    costs no simulation and no earlier output."""
     from demo.commands._checks import dataset_file, input_file, non_negative_int, output_dir
     from demo.runs.outputs import prepare_output_folder
 
@@ -55,6 +56,7 @@ def check_case_options(args) -> CaseOptions:
         model_file = input_file(args.model, "--model")
         load_model(model_file)
     faults = parse_faults(args.fault)
+    check_fault_windows(faults, scenarios, args.seed)
     out = output_dir(prepare_output_folder(args.out, args.overwrite), "--out")
     return CaseOptions(out, args.seed, None if train_data is None else str(train_data),
                        None if model_file is None else str(model_file), faults, not args.no_video)
@@ -67,6 +69,23 @@ def parse_faults(specs) -> tuple[str, ...]:
     faults = [parse_fault(spec) for spec in specs]
     check_targets(faults)
     return tuple(s.strip() for s in specs)
+
+
+def check_fault_windows(faults, scenarios, seed: int) -> None:
+    """A fault whose window starts after every scenario has ended would never act: refused, as
+    the sweep refuses it, rather than listed in the summary as if it had."""
+    from demo.case import case_seeds
+    from demo.sensors.faults import parse_fault
+
+    if not faults or not scenarios:
+        return
+    script_seed = case_seeds(seed)["script"]
+    longest = max(scenario.script(script_seed).duration for scenario in scenarios)
+    for spec in faults:
+        fault = parse_fault(spec)
+        if fault.t0 >= longest:
+            raise InputError(f"--fault {spec!r}: the window starts at or after the end of the scenario "
+                             f"({longest:g} s), so the fault would never act")
 
 
 def run_json_fields(options: CaseOptions) -> dict:

@@ -35,7 +35,7 @@ def run(args) -> int:
         raise InputError(f"--scenarios: more than one scenario named {', '.join(map(repr, twice))}; "
                          "each writes into its own folder by name, so rename one")
     positive(args.jobs, "--jobs")
-    options = check_case_options(args)
+    options = check_case_options(args, loaded)
     write_run_json(options.out, scenarios=[s.name for s in loaded], cases=["case1", "case2"],
                    **run_json_fields(options))
     compare(options.out, specs, options.seed, options.train_data, args.jobs, video=options.video,

@@ -30,7 +30,7 @@ def run(args) -> int:
     from demo.runs.pool import interruptible
 
     scenario = scenarios.load(args.scenario)
-    options = check_case_options(args)
+    options = check_case_options(args, [scenario])
     case = Case.from_switch(args.safety)
     write_run_json(options.out, scenarios=[scenario.name], cases=[case.file_stem], **run_json_fields(options))
     with interruptible():

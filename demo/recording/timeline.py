@@ -5,7 +5,8 @@ end-effector position (relative to its start, so centimetre motions stay visible
 the reduced classifier's raw and smoothed output with the 0.5 threshold, and the full-feature
 classifier beside it. Green bands mark the periods the ground truth calls intentional; dashed
 lines mark the scenario's events A-E; a grey strip atop the force panel marks when the arm was
-stiff (the safety stop acting). Case 1 and Case 2 sit in two columns with shared axes.
+stiff (the safety stop acting); hatched bands mark the sensor faults acting (``fault`` in
+frames.csv), named atop the first panel. Case 1 and Case 2 sit in two columns with shared axes.
 """
 from __future__ import annotations
 
@@ -21,6 +22,7 @@ from demo.recording.records import FrameRecord
 
 THRESHOLD = 0.5
 TRUTH_COLOUR = "#b8e6b8"
+FAULT_COLOUR = "tab:orange"
 PANELS = ("features", "force", "position", "speed", "reduced", "full")
 
 
@@ -46,13 +48,34 @@ def true_intervals(records: Sequence[FrameRecord]) -> list[tuple[float, float]]:
     return intervals
 
 
+def fault_intervals(records: Sequence[FrameRecord]) -> list[tuple[float, float, str]]:
+    """(start, end, faults) where the same sensor faults act (``fault`` non-empty), each frame
+    covering the time up to the next one, as :func:`true_intervals`."""
+    intervals: list[tuple[float, float, str]] = []
+    for i, r in enumerate(records):
+        if not r.fault:
+            continue
+        end = records[i + 1].t if i + 1 < len(records) else r.t + (r.t - records[i - 1].t if i else 0.0)
+        if intervals and intervals[-1][1] == r.t and intervals[-1][2] == r.fault:
+            intervals[-1] = (intervals[-1][0], end, r.fault)
+        else:
+            intervals.append((r.t, end, r.fault))
+    return intervals
+
+
 def _draw_case(axes, records: Sequence[FrameRecord], events: Mapping[str, float], case_title: str) -> None:
     t = _column(records, "t")
+    faults = fault_intervals(records)
     for ax in axes:
         for start, end in true_intervals(records):
             ax.axvspan(start, end, color=TRUTH_COLOUR, alpha=0.6, lw=0, zorder=0)
+        for start, end, _ in faults:
+            ax.axvspan(start, end, facecolor="none", edgecolor=FAULT_COLOUR, hatch="//", alpha=0.5, lw=0, zorder=1)
         for letter, time in events.items():
             ax.axvline(time, color="0.35", ls="--", lw=0.9, zorder=2)
+    for start, end, name in faults:
+        axes[0].annotate(name, ((start + end) / 2, 0.02), xycoords=("data", "axes fraction"), ha="center",
+                         va="bottom", fontsize=7, color=FAULT_COLOUR, clip_on=True)
     for letter, time in events.items():
         axes[0].annotate(letter, (time, 1.0), xycoords=("data", "axes fraction"), xytext=(0, 3),
                          textcoords="offset points", ha="center", va="bottom", fontsize=11, fontweight="bold")
@@ -139,8 +162,10 @@ def build_timeline_figure(
         handles, labels = axes[row, -1].get_legend_handles_labels()
         if handles:
             axes[row, -1].legend(handles, labels, loc="upper right", fontsize=8, framealpha=0.85)
-    truth_patch = Patch(color=TRUTH_COLOUR, label="intentional (ground truth)")
-    fig.legend(handles=[truth_patch], loc="upper right", fontsize=9, frameon=False)
+    legend = [Patch(color=TRUTH_COLOUR, label="intentional (ground truth)")]
+    if any(r.fault for _, records in cases for r in records):
+        legend.append(Patch(facecolor="none", edgecolor=FAULT_COLOUR, hatch="//", label="sensor fault acting"))
+    fig.legend(handles=legend, loc="upper right", fontsize=9, frameon=False, ncol=len(legend))
     fig.suptitle(title, fontsize=14, x=0.02, ha="left")
     fig.tight_layout(rect=(0, 0, 1, 0.97))
     return fig

@@ -6,6 +6,7 @@ of the sensor layer (:mod:`demo.sensors.stream`); :data:`FAULTS` lists them with
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -270,7 +271,7 @@ def _positive(option: str, text: str) -> float:
 
 
 def _count(option: str, text: str) -> int:
-    if not text.isdigit() or int(text) < 1:
+    if not re.fullmatch(r"[0-9]+", text) or int(text) < 1:  # ASCII digits: str.isdigit takes '²'
         raise InputError(f"fault {option}: {text!r} must be a whole number >= 1")
     return int(text)
 
@@ -319,9 +320,11 @@ FAULTS: dict[str, FaultType] = {
 
 
 def parse_window(spec: str, text: str) -> tuple[float, float]:
-    start, sep, end = text.partition("-")
-    if not sep:
+    # the dash between the two times, not one of an exponent (1e-05-3.0 is 1e-05 to 3.0)
+    match = re.fullmatch(r"(.*?[^eE-])-(.+)", text.strip())
+    if match is None:
         raise InputError(f"fault {spec!r}: window {text!r} must be T0-T1 (seconds)")
+    start, end = match.groups()
     t0, t1 = _float(spec, start), _float(spec, end)
     if not 0 <= t0 < t1:
         raise InputError(f"fault {spec!r}: window {text!r} needs 0 <= T0 < T1")

@@ -48,4 +48,5 @@ def print_outcome(outcome) -> None:
     if run.get("throughput_cpu_bound_pairs_per_min"):
         print(f"CPU time per pair {run['cpu_s_per_pair_mean']:.1f} s: {run['throughput_cpu_bound_pairs_per_min']:.1f} "
               f"pairs/min if the {run['jobs']} job(s) had their cores to themselves")
-    print(f"wrote {outcome.out / CSV_NAME}, {outcome.out / SUMMARY_NAME}, {outcome.out / REPORT_NAME}")
+    written = [outcome.out / name for name in (CSV_NAME, SUMMARY_NAME, REPORT_NAME) if (outcome.out / name).is_file()]
+    print(f"wrote {', '.join(map(str, written))}" if written else "wrote nothing")

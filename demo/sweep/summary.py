@@ -80,7 +80,10 @@ def rate_ci(flags: Sequence[bool]) -> dict:
     p = k / n
     centre = (p + z * z / (2 * n)) / (1 + z * z / n)
     half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-    return {"rate": p, "ci95": [max(0.0, centre - half), min(1.0, centre + half)], "n": n}
+    # the Wilson bounds are exactly 0 for k = 0 and 1 for k = n; rounding must not put the rate outside
+    low = 0.0 if k == 0 else min(p, max(0.0, centre - half))
+    high = 1.0 if k == n else max(p, min(1.0, centre + half))
+    return {"rate": p, "ci95": [low, high], "n": n}
 
 
 def latency_stats(latencies: Sequence, censored: int = 0) -> dict:
@@ -178,8 +181,9 @@ def _public(stats: dict) -> dict:
 
 
 def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Sequence[Pair] | None = None,
-          end_s: float | None = None) -> dict:
-    """Each goal: its value, its threshold and whether it is met (None: nothing to judge)."""
+          end_s: float | None = None, crashed_pairs: int = 0) -> dict:
+    """Each goal: its value, its threshold and whether it is met (None: nothing to judge).
+    ``crashed_pairs``: pairs that crashed outside the fail-safe this run (they wrote no rows)."""
     g = GOALS
     c1 = sum(p.rows["case1"]["unsafe_follow_pushed_excess_s"] or 0.0 for p in pairs)
     c2 = sum(p.rows["case2"]["unsafe_follow_pushed_excess_s"] or 0.0 for p in pairs)
@@ -221,7 +225,8 @@ def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Seque
                                  "median_with_censored_s": uncensored_regain if math.isfinite(uncensored_regain) else None,
                                  "median_max_s": g["regain_median_max_s"],
                                  "met": None if not regain["events"] else regain["_median"] <= g["regain_median_max_s"]},
-        "crashed_episodes": {"value": len(crashed), "rows": crashed, "max": 0, "met": None if not pairs else not crashed},
+        "crashed_episodes": {"value": len(crashed) + crashed_pairs, "rows": crashed, "pairs_without_rows": crashed_pairs,
+                             "max": 0, "met": None if not (pairs or crashed_pairs) else not (crashed or crashed_pairs)},
         "bump_peak_force_case1_above_case2": {"value": len(higher), "bump_episodes": len(bumps),
                                               "largest_excess_n": max((d for _, d in higher), default=None),
                                               "episodes": [e for e, _ in higher], "max": 0,
@@ -264,7 +269,8 @@ def build_summary(pairs: Sequence[Pair], faults: Sequence[str], settings: dict, 
     run = {**run, "cpu_s_per_pair_mean": cpu_pair,
            # what the jobs would give with their cores to themselves (others' load on a shared machine)
            "throughput_cpu_bound_pairs_per_min": 60.0 * run["jobs"] / cpu_pair if cpu_pair and "jobs" in run else None}
-    return {"settings": settings, "faults": by_fault, "goals": goals(pairs, throughput, nominal, end_s),
+    crashed_pairs = int(run.get("crashed_pairs") or 0)
+    return {"settings": settings, "faults": by_fault, "goals": goals(pairs, throughput, nominal, end_s, crashed_pairs),
             "throughput_pairs_per_min": throughput, "run": run}
 
 

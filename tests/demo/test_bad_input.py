@@ -134,6 +134,9 @@ CASES = [
     (["run", "{dir}/odd_push.py", "--safety", "on", "--out", "{dir}/o"], "bump push_m must be > 0, got -1.0"),
     (["run", "{dir}/odd_task_pois.py", "--safety", "on", "--out", "{dir}/o"], "task_pois ['nothing'] are not points"),
     (["run", "{dir}/odd_variability.py", "--safety", "on", "--out", "{dir}/o"], "variability must be a finite number"),
+    (["run", "body_collision", "--safety", "on", "--out", "{dir}/o", "--fault", "pad_delay:0.5@20-30"],
+     "the window starts at or after the end of the scenario (10 s)"),
+    (["compare", "--out", "{dir}/o", "--fault", "camera_drop@25-30"], "the end of the scenario (20 s)"),
     (["gui", "--train-data", "{dir}/missing.csv"], "--train-data {dir}/missing.csv: file not found"),  # not "no display"
     (["gui", "--train-data", "{dir}/one_class.csv"], "needs both labels"),
 ]
@@ -152,3 +155,16 @@ def test_bad_input_is_one_line_and_exit_code_2(files, capsys, argv, message):
 
 def test_the_matrix_is_large():
     assert len(CASES) >= 30
+
+
+@pytest.mark.parametrize("argv", [["run", "nope", "--safety", "on", "--out", "x"],
+                                  ["sweep", "--episodes", "0", "--out", "x"]])
+def test_a_fresh_process_says_one_line_and_nothing_else(tmp_path, argv):
+    """In a new process PyBullet's import banner would come first; it is silenced."""
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-m", "demo.cli", *argv], cwd=tmp_path, capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 2 and done.stdout == ""
+    assert len(done.stderr.strip().splitlines()) == 1 and done.stderr.startswith("phri-demo ")

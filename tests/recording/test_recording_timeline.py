@@ -7,7 +7,7 @@ import pytest
 from matplotlib.patches import Polygon, Rectangle
 
 from demo.recording.records import FrameRecord
-from demo.recording.timeline import PANELS, build_timeline_figure, plot_timeline, true_intervals
+from demo.recording.timeline import PANELS, build_timeline_figure, fault_intervals, plot_timeline, true_intervals
 
 EVENTS = {"A": 0.0, "B": 1.0, "C": 2.0, "D": 5.0, "E": 7.0}
 
@@ -71,3 +71,18 @@ def test_a_lone_case_is_titled_by_its_own_safety_setting():
     assert lone.axes[0].get_title() == "Case 2: safety stop off"
     pair = build_timeline_figure(frames("on"), frames("off"), EVENTS, "body collision")
     assert [pair.axes[i].get_title() for i in (0, 1)] == ["Case 1: safety stop on", "Case 2: safety stop off"]
+
+
+def test_sensor_faults_are_hatched_and_named_in_every_panel():
+    spec = "camera_freeze@2-4"
+    records = [FrameRecord(**{**r.__dict__, "fault": spec if 2.0 <= r.t < 4.0 else ""}) for r in frames()]
+    assert fault_intervals(records) == [(2.0, 4.0, spec)]
+    assert fault_intervals(frames()) == []
+    fig = build_timeline_figure(records, records, EVENTS, "faulty")
+    for ax in fig.axes:
+        hatched = [q for q in ax.patches if q.get_hatch() == "//"]
+        assert len(hatched) == 1 and hatched[0].get_x() == pytest.approx(2.0)  # the band, from 2 s
+    assert [a.get_text() for a in fig.axes[0].texts].count(spec) == 1
+    assert "sensor fault acting" in [t.get_text() for t in fig.legends[0].get_texts()]
+    plain = build_timeline_figure(frames(), None, EVENTS, "plain")
+    assert not any(q.get_hatch() for ax in plain.axes for q in ax.patches)

@@ -21,6 +21,8 @@ def test_parse_names_parameters_and_window():
     assert whole.t0 == -math.inf and whole.t1 == math.inf
     assert parse_fault("pad_stuck_on:right_wrist_18_sensor").pad == "right_wrist_18_sensor"
     assert len(fault_help().splitlines()) == len(FAULTS)
+    tiny = parse_fault("camera_drop@1e-05-3.0")  # the sweep writes windows with repr(): exponents too
+    assert (tiny.t0, tiny.t1) == (1e-05, 3.0) and parse_fault("camera_drop@1e-3-2.5e1").t1 == 25.0
 
 
 @pytest.mark.parametrize("spec, message", [
@@ -31,6 +33,9 @@ def test_parse_names_parameters_and_window():
     ("camera_drop@5", "must be T0-T1"),
     ("camera_drop@6-5", "0 <= T0 < T1"),
     ("camera_drop@x-5", "'x' is not a number"),
+    ("camera_drop@-1-5", "0 <= T0 < T1"),
+    ("spurious_skeletons:\u00b2", "must be a whole number >= 1"),  # a digit to str.isdigit, not to int()
+    ("spurious_skeletons:0", "must be a whole number >= 1"),
 ])
 def test_bad_specs_say_what_is_wrong(spec, message):
     with pytest.raises(ValueError, match=message):

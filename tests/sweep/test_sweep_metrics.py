@@ -153,6 +153,10 @@ def test_summary_statistics():
     assert mean_ci([5.0])["ci95"] is None and mean_ci([])["mean"] is None
     r = rate_ci([True, False, False, False])
     assert r["rate"] == 0.25 and 0.0 < r["ci95"][0] < 0.25 < r["ci95"][1] < 1.0
+    for n in range(1, 60):  # the rate inside its interval, exactly 0 and 1 at the ends
+        for k in (0, n // 3, n):
+            low, high = rate_ci([True] * k + [False] * (n - k))["ci95"]
+            assert low <= k / n <= high and (k or low == 0.0) and (k < n or high == 1.0)
     stats = latency_stats([0.2, 0.4, 0.6, None])
     assert stats["missed"] == 1 and stats["median_s"] == pytest.approx(0.4) and stats["p95_s"] is None
     assert stats["detected_median_s"] == pytest.approx(0.4)
@@ -230,6 +234,9 @@ def test_goals_judge_each_definition():
                  "bump_peak_force_case1_above_case2", "false_stop_fraction_case1_no_fault", "throughput_pairs_per_min"):
         assert g[name]["met"] is False, name
     assert g["false_stop_fraction_case1_no_fault"]["value"] == pytest.approx(4.0 / 20.0)
+    crashed = goals(ok, throughput=20.0, nominal=ok, crashed_pairs=1)["crashed_episodes"]  # no rows, yet crashed
+    assert crashed["met"] is False and crashed["value"] == 1 and crashed["pairs_without_rows"] == 1
+    assert goals([], crashed_pairs=2)["crashed_episodes"]["met"] is False
 
 
 def test_the_bump_goal_says_how_much_higher_case1_pushes_paired_by_episode():
