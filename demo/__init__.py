@@ -6,6 +6,7 @@ def _import_pybullet_quietly() -> None:
     """Import PyBullet once with its C banner ("pybullet build time: ...") sent nowhere: printed
     on stderr by every process that imports it, it came before each one-line error of the CLI
     and over the progress bars of worker processes. Nothing else is silenced."""
+    import importlib
     import os
     import sys
 
@@ -15,12 +16,12 @@ def _import_pybullet_quietly() -> None:
     try:
         saved = os.dup(2)
     except OSError:  # no real stderr (some runners): nothing to silence
-        import pybullet  # noqa: F401
+        importlib.import_module("pybullet")
         return
     devnull = os.open(os.devnull, os.O_WRONLY)
     try:
         os.dup2(devnull, 2)
-        import pybullet  # noqa: F401
+        importlib.import_module("pybullet")
     finally:
         os.dup2(saved, 2)
         os.close(saved)
