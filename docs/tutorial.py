@@ -85,7 +85,8 @@ print(f"Using {source}: {DATA.name}, {len(data)} frames, {data.y.sum()} intentio
 #   touched** (gamma_j = 1). An untouched pad gets 1, "as far as it gets". This is gamma-gating.
 # - `alpha_i`: angle between the gaze arrow and the direction to point of interest i (tool tip,
 #   screen, workpiece, each hand), measured in the image, divided by a maximum.
-# - speeds: how fast those change from one frame to the next.
+# - speeds: how fast those change, over at least 0.2 s (a frame's speed is taken against the frame
+#   0.2 s or more before it, so the rate of the pipeline does not change them).
 #
 # The classifier reads five numbers: `gamma'` (any pad touched), `d'` (the smallest
 # distance), `alpha'` (the smallest angle), and the speeds `d_dot'` and `alpha_dot'`.
@@ -138,10 +139,12 @@ for f in features:
 
 # %% [markdown]
 # Before the touch, `d'` is 1 and the distance in metres is `inf`: no pad is touched, so no
-# distance counts. In frame 3 the hand is on pad 3 and `d'` drops to nearly 0 (that jump from 1
-# is also why its speed `d_dot'` is clipped at 1). Watching the reaching hand only counts once
-# it touches (frame 3, `alpha'` near 0); before that, the smallest angle is to another point of
-# interest. In frame 4 the person looks away: `alpha'` jumps, and so does its speed.
+# distance counts. In frame 3 the hand is on pad 3 and `d'` drops to nearly 0; its speed
+# `d_dot'` is not that jump from 1 but the hand's own speed toward the pad it touches (the speed
+# of the hand-pad pair that gives `d'`), so a touch does not start at full speed. Watching the
+# reaching hand only counts once it touches (frame 3, `alpha'` near 0); before that, the smallest
+# angle is to another point of interest. In frame 4 the person looks away: `alpha'` jumps, and so
+# does its speed.
 #
 # A picture of frames 3 and 4: the arm seen from above, and the image plane with the gaze.
 

@@ -41,6 +41,9 @@ MEANINGS = {
     "errors": "exceptions caught in the per-frame path (each made its frame stiff)",
     "watchdog_trips": "times the watchdog stiffened the arm for want of a valid estimate",
     "faults": "sensor faults injected into the run",
+    "reach_misses": "reaches and grasps that ended more than 5 mm from their pad (action, hand, link, by how much)",
+    "numbers_valid": "no: a reach missed its pad, so the numbers above are not those of the script's interaction",
+    "metrics_error": "why the scenario's own numbers are missing (its metrics function failed)",
     "wall_s": "wall-clock time the case took",
     "sim_s": "simulated time of the case",
 }
@@ -106,8 +109,9 @@ def write_report_page(out_dir: str | Path, summary: Mapping[str, Mapping[str, Ma
             page = _scenario_page(folder, title, summary.get(name, {}))
             (folder / "index.html").write_text(page, encoding="utf-8")
         entries.append((name, title, folder.is_dir()))
+    paired = all(len(summary.get(name, {})) >= 2 for name, _, there in entries if there)
     index = out_dir / "index.html"
-    index.write_text(_index_page(out_dir, entries), encoding="utf-8")
+    index.write_text(_index_page(out_dir, entries, paired), encoding="utf-8")
     return index
 
 
@@ -125,7 +129,7 @@ def _name_and_title(scenario) -> tuple[str, str]:
 # ---------------------------------------------------------------------------------------------
 # Pages
 
-def _index_page(out_dir: Path, entries: list[tuple[str, str, bool]]) -> str:
+def _index_page(out_dir: Path, entries: list[tuple[str, str, bool]], paired: bool) -> str:
     items = []
     for name, title, has_page in entries:
         if not has_page:
@@ -137,12 +141,15 @@ def _index_page(out_dir: Path, entries: list[tuple[str, str, bool]]) -> str:
                  if thumb else "")
         items.append(f"<li><a href='{href}'><strong>{_e(title)}</strong></a> "
                      f"<span class='note'>({_e(name)})</span>{image}</li>")
+    cases = (f"<strong>Case 1</strong>, safety stop on (the arm is compliant only while a pad reads a touch "
+             f"and the smoothed classifier output says it is intentional), and <strong>Case 2</strong>, "
+             f"safety stop off (compliant whenever a pad reads a touch)")
+    intro = (f"<p>Each scenario runs twice on the identical human script and seeds: {cases}.</p>" if paired else
+             f"<p>This run holds one case per scenario (<code>phri-demo run</code>; <code>phri-demo compare</code> "
+             f"runs both on the same script and seeds). The cases: {cases}.</p>")
     body = [
         "<h1>Safe physical human-robot interaction: the demonstrations</h1>",
-        "<p>Each scenario runs twice on the identical human script and seeds: <strong>Case 1</strong>, "
-        "safety stop on (the arm is compliant only while the smoothed classifier output says the touch "
-        "is intentional), and <strong>Case 2</strong>, safety stop off (compliant whenever a pad reads a "
-        "touch).</p>",
+        intro,
         f"<ul class='scenarios'>{''.join(items)}</ul>",
     ]
     if (out_dir / "summary.json").is_file():
@@ -154,31 +161,37 @@ def _scenario_page(folder: Path, title: str, cases: Mapping[str, Mapping[str, An
     def exists(name: str) -> bool:
         return (folder / name).is_file()
 
+    shown = [case for case in CASES if case.file_stem in cases]
+    paired = len(shown) >= 2
     # the index is written after the scenario pages, so this link always resolves
     body = ["<nav><a href='../index.html'>all scenarios</a></nav>", f"<h1>{_e(title)}</h1>",
             "<p class='note'>Case 1: safety stop on. Case 2: safety stop off. Same person, same script, "
-            "same seeds.</p>"]
+            "same seeds.</p>" if paired else
+            f"<p class='note'>One case: {_e(' '.join(c.label for c in shown) or 'none recorded')} "
+            "(<code>phri-demo compare</code> runs both on the same script and seeds).</p>"]
 
-    body.append("<h2>Case 1 beside Case 2</h2>")
     gif = "side_by_side.gif" if exists("side_by_side.gif") else None
-    if exists("side_by_side.mp4"):
-        body.append(_video("side_by_side.mp4", f"{title}: Case 1 beside Case 2", poster=gif, wide=True))
-    elif gif:
-        body.append(f"<img src='{gif}' alt='{_e(title)}: Case 1 beside Case 2'>")
-    else:
+    case_videos = [(case, f"{case.file_stem}.mp4") for case in CASES if exists(f"{case.file_stem}.mp4")]
+    if exists("side_by_side.mp4") or gif:
+        body.append("<h2>Case 1 beside Case 2</h2>")
+        if exists("side_by_side.mp4"):
+            body.append(_video("side_by_side.mp4", f"{title}: Case 1 beside Case 2", poster=gif, wide=True))
+        else:
+            body.append(f"<img src='{gif}' alt='{_e(title)}: Case 1 beside Case 2'>")
+    elif not case_videos:
         body.append("<p class='note'>No video in this run (it was made without video).</p>")
 
     body.append("<h2>Summary</h2>")
     body.append(_summary_table(cases))
     if exists("timeline.png"):
         body.append("<h2>Timeline</h2><a href='timeline.png'><img src='timeline.png' "
-                    f"alt='{_e(title)}: timeline of both cases'></a>")
+                    f"alt='{_e(title)}: timeline of {'both cases' if paired else 'the case'}'></a>")
         body.append("<p class='note'>Green bands: intentional by the script's ground truth; dashed lines: "
-                    "the storyboard's events; grey strip: the arm was stiff.</p>")
+                    "the storyboard's events; grey strip: the arm was stiff; hatched: a sensor fault "
+                    "acting.</p>")
 
-    case_videos = [(case, f"{case.file_stem}.mp4") for case in CASES if exists(f"{case.file_stem}.mp4")]
     if case_videos:
-        body.append("<h2>Each case on its own</h2><div class='cases'>")
+        body.append(f"<h2>{'Each case on its own' if paired else 'The case'}</h2><div class='cases'>")
         for case, video in case_videos:
             body.append(f"<figure>{_video(video, case.label)}<figcaption>{_e(case.label)} "
                         f"(<a href='{video}'>{video}</a>)</figcaption></figure>")

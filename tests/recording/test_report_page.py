@@ -2,6 +2,7 @@
 headless Chromium the videos load and nothing logs an error."""
 from __future__ import annotations
 
+import html
 import fcntl
 import json
 import os
@@ -89,6 +90,23 @@ def test_text_is_escaped_and_only_files_that_exist_are_linked(tmp_path):
     index_links = assert_links_resolve(index)
     assert "odd%20name/index.html" in index_links and not any("absent" in link for link in index_links)
     assert "Never run" in index.read_text(encoding="utf-8")
+
+
+def test_a_single_case_page_speaks_of_that_case_and_its_video(tmp_path):
+    """`phri-demo run ... --safety on` with video: one case, its own video, no pairing claims."""
+    folder = tmp_path / "one"
+    folder.mkdir()
+    (folder / "case1.mp4").write_bytes(b"\x00\x00\x00\x18ftypmp42")
+    (folder / "timeline.png").write_bytes(b"\x89PNG")
+    index = write_report_page(tmp_path, {"one": {"case1": {"reach_misses": [], "numbers_valid": True}}},
+                              [("one", "One")])
+    text = (folder / "index.html").read_text(encoding="utf-8")
+    assert "One case: Case 1" in text and "Case 1 beside Case 2" not in text and "both cases" not in text
+    assert "without video" not in text and "case1.mp4" in text and "<h2>The case</h2>" in text
+    assert html.escape(MEANINGS["reach_misses"]) in text and html.escape(MEANINGS["numbers_valid"]) in text
+    top = index.read_text(encoding="utf-8")
+    assert "runs twice" not in top and "one case per scenario" in top
+    assert "only while a pad reads a touch and the smoothed classifier output" in top
 
 
 def test_values_read_with_their_units():
