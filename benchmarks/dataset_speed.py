@@ -25,6 +25,7 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
+from pipeline.errors import InputError  # noqa: E402
 from demo.dataset.generation import (GenerationConfig, episode_rows, episode_specs, fit_scaling,  # noqa: E402
                               record_episode)
 
@@ -56,7 +57,10 @@ def main(argv=None) -> int:
     parser.add_argument("--json", type=Path, default=None)
     args = parser.parse_args(argv)
 
-    results = [measure(args.episodes, args.seconds, args.seed, hz) for hz in args.physics_hz]
+    try:
+        results = [measure(args.episodes, args.seconds, args.seed, hz) for hz in args.physics_hz]
+    except InputError as exc:  # a bad --episodes, --seconds or rate: one line, as the CLI says it
+        parser.error(str(exc))
     print(f"{args.episodes} episodes of {args.seconds:g} s, one core ({platform.processor() or platform.machine()}, "
           f"{os.cpu_count()} cores on the machine)")
     print("physics  wall   simulated fr/s  written fr/s  touch  intentional  written touch")

@@ -38,7 +38,7 @@ def main(argv=None) -> int:
     start = time.perf_counter()
     world.step(1000)
     bare_step_us = (time.perf_counter() - start) * 1e3
-    world.reset(0)
+    world.reset()
     script = (Script(0).at(0.0).stand_at((1.15, -0.45), yaw=math.pi).look_at("workpiece")
               .at(0.1).reach("right", "right_wrist", duration=1.0).at(1.2).grasp("right").end_at(10.0))
     human = ScriptedHuman(world, script)

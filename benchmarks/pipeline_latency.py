@@ -80,9 +80,16 @@ def generated_training_rows(n: int, rng: np.random.Generator) -> tuple[np.ndarra
     return rows, labels
 
 
+def _at_least_one(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
+    return value
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--frames", type=int, default=10_000)
+    parser.add_argument("--frames", type=_at_least_one, default=10_000)
     parser.add_argument("--data", type=Path, default=None, help="folder with the paper's CSVs")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--json", type=Path, default=None, help="write the figures to this file")

@@ -6,13 +6,17 @@
 Several folders (say 60 episodes without faults, then 20 per fault) give one page, each its own
 part with its own goals.
 
-Prints the page too. The figures are the sweep's own (`phri-demo sweep` writes them); this only
-lays them out, per fault, Case 1 beside Case 2, with the goals of issue 12.
+Prints the page too, and writes the last folder's report.png beside it as safety_report.png
+(the page shows it). Without --command, the "Made with" block of the page already at --out is
+kept, so the command the page shows makes it again. The figures are the sweep's own
+(`phri-demo sweep` writes them); this only lays them out, per fault, Case 1 beside Case 2, with
+the goals of issue 12.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import re
 import shutil
 import sys
 from pathlib import Path
@@ -83,8 +87,10 @@ def page(summaries: list[dict], command: str, notes: str = "") -> str:
 
 def _part(summary: dict) -> list[str]:
     s = summary["settings"]
-    out = [f"# {s['episodes']} episodes, faults {', '.join(s['faults'])}: "
-           f"{summary['throughput_pairs_per_min']:.1f} paired episodes a minute on 2 cores", ""]
+    rate, jobs = summary.get("throughput_pairs_per_min"), summary.get("run", {}).get("jobs")
+    speed = (f"{rate:.1f} paired episodes a minute with --jobs {jobs}" if isinstance(rate, (int, float))
+             else "throughput not measured")
+    out = [f"# {s['episodes']} episodes, faults {', '.join(s['faults'])}: {speed}", ""]
     for name, fault in summary["faults"].items():
         out += [f"## {name} ({fault['n']} paired episodes)", "", "| | Case 1 (safety stop on) | Case 2 (off) |",
                 "|---|---|---|"]
@@ -120,17 +126,36 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("sweep_dirs", type=Path, nargs="+")
     parser.add_argument("--out", type=Path, default=Path("docs/safety.md"))
-    parser.add_argument("--command", default="phri-demo sweep ...")
+    parser.add_argument("--command", default=None,
+                        help="the commands that made the folders (default: those the page at --out shows)")
     parser.add_argument("--notes", type=Path, help="markdown put after the definitions (what the figures say)")
     args = parser.parse_args(argv)
+    for folder in args.sweep_dirs:
+        if not (folder / "summary.json").is_file():
+            parser.error(f"{folder}: no summary.json there (a folder `phri-demo sweep` wrote?)")
+    if args.notes is not None and not args.notes.is_file():
+        parser.error(f"--notes {args.notes}: file not found")
     summaries = [json.loads((d / "summary.json").read_text()) for d in args.sweep_dirs]
-    text = page(summaries, args.command, args.notes.read_text() if args.notes else "")
+    command = args.command if args.command is not None else shown_command(args.out)
+    text = page(summaries, command, args.notes.read_text() if args.notes else "")
+    print(text)
     args.out.write_text(text)
+    print(f"wrote {args.out}", file=sys.stderr)
     report = args.sweep_dirs[-1] / "report.png"  # the one with every fault
     if report.is_file():
         shutil.copyfile(report, args.out.parent / "safety_report.png")
-    print(text)
+        print(f"wrote {args.out.parent / 'safety_report.png'} (from {report})", file=sys.stderr)
     return 0
+
+
+def shown_command(page_path: Path) -> str:
+    """The commands in the "Made with" block of the page at ``page_path`` (a placeholder if none)."""
+    try:
+        text = page_path.read_text()
+    except OSError:
+        return "phri-demo sweep ..."
+    match = re.search(r"Made with:\n\n```bash\n(.*?)\n```", text, flags=re.S)
+    return match.group(1) if match else "phri-demo sweep ..."
 
 
 if __name__ == "__main__":

@@ -11,7 +11,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from demo.sweep.config import PHYSICS_HZ, PIPELINE_HZ
+from demo.sensors.faults import FAULTS
+from demo.sweep.config import DEFAULT_PARAMS, PHYSICS_HZ, PIPELINE_HZ
 
 RATES = f"physics {PHYSICS_HZ:g} Hz, pipeline {PIPELINE_HZ:g} Hz unless --pipeline-hz says otherwise, no video"
 
@@ -26,11 +27,8 @@ def add_arguments(parser) -> None:
     parser.add_argument("--faults", default="none", metavar="LIST",
                         help="comma-separated faults, 'none' for no fault (default: none). Each is "
                              "NAME[:PARAMS][@T0-T1] as in `phri-demo run --fault`; without a window a random one "
-                             "per episode overlaps an interaction; camera_delay, gaze_bias, keypoint_jump, "
-                             "keypoint_jitter, spurious_skeletons, arm_bus_dead and pad_delay may omit their "
-                             "parameters (the faults' defaults). Names: camera_drop, camera_freeze, camera_delay, "
-                             "gaze_loss, gaze_bias, keypoint_jump, keypoint_jitter, spurious_skeletons, bystander, "
-                             "pad_stuck_on, pad_stuck_off, arm_bus_dead, pad_delay")
+                             f"per episode overlaps an interaction; {', '.join(DEFAULT_PARAMS)} may omit their "
+                             f"parameters (the faults' defaults). Names: {', '.join(FAULTS)}")
     parser.add_argument("--seed", type=int, default=0, help="sweep seed (default 0); episode i depends only on it and i")
     parser.add_argument("--seconds", type=float, default=20.0, help="length of each episode in s (default 20)")
     parser.add_argument("--pipeline-hz", type=float, default=PIPELINE_HZ,

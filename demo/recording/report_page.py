@@ -141,9 +141,9 @@ def _index_page(out_dir: Path, entries: list[tuple[str, str, bool]], paired: boo
                  if thumb else "")
         items.append(f"<li><a href='{href}'><strong>{_e(title)}</strong></a> "
                      f"<span class='note'>({_e(name)})</span>{image}</li>")
-    cases = (f"<strong>Case 1</strong>, safety stop on (the arm is compliant only while a pad reads a touch "
-             f"and the smoothed classifier output says it is intentional), and <strong>Case 2</strong>, "
-             f"safety stop off (compliant whenever a pad reads a touch)")
+    cases = ("<strong>Case 1</strong>, safety stop on (the arm is compliant only while a pad reads a touch "
+             "and the smoothed classifier output says it is intentional), and <strong>Case 2</strong>, "
+             "safety stop off (compliant whenever a pad reads a touch)")
     intro = (f"<p>Each scenario runs twice on the identical human script and seeds: {cases}.</p>" if paired else
              f"<p>This run holds one case per scenario (<code>phri-demo run</code>; <code>phri-demo compare</code> "
              f"runs both on the same script and seeds). The cases: {cases}.</p>")

@@ -54,6 +54,9 @@ def run_one_case(job: CaseJob) -> tuple[str, str, dict, dict]:
     with CaseRecorder.for_case(scenario_dir, job.case, video=config.video) as rec:
         result = run_case(scenario, config, model, full, recorder=rec)
     summary = {**scenario_numbers(scenario, result), **fail_safe_counts(result, job.faults)}
+    # what every case reports whatever its scenario's metrics (the comparison sums the sim time)
+    summary.setdefault("wall_s", result.wall_s)
+    summary.setdefault("sim_s", result.sim_s)
     write_summary(scenario_dir / f"{stem}_summary.json", {scenario.name: {stem: summary}})
     (scenario_dir / f"{stem}_events.json").write_text(json.dumps(result.events, indent=2) + "\n")
     return scenario.name, stem, summary, result.events

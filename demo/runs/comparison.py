@@ -95,7 +95,7 @@ def compare(out_dir: Path, scenario_specs=SCENARIOS, seed: int = 0, train_data: 
     summary = _write_summaries(out_dir, scenario_specs, names, outcome)
     write_report_page(out_dir, summary, loaded.values())
     wall = time.perf_counter() - start
-    sim = sum(c["sim_s"] for s in summary.values() for c in s.values())
+    sim = sum(float(c.get("sim_s") or 0.0) for s in summary.values() for c in s.values())
     print(f"{sim:.1f} simulated seconds in {wall:.1f} s wall ({sim / wall:.2f}x real time) -> {out_dir}")
     return summary
 

@@ -222,3 +222,17 @@ def test_a_metrics_function_that_fails_costs_its_numbers_not_the_case(tmp_path):
     case = json.loads((out / "summary.json").read_text())["listed"]["case1"]
     assert "returned a list, not a dict" in case["metrics_error"] and case["errors"] == 0
     assert (out / "listed" / "case1_frames.csv").is_file() and (out / "listed" / "timeline.png").is_file()
+
+
+def test_compare_takes_a_metrics_function_of_its_own_numbers(tmp_path):
+    """A user's metrics need not give the generic keys (wall_s, sim_s): the case adds them."""
+    path = tmp_path / "own.py"
+    path.write_text("from demo.scenarios import Scenario\nfrom demo.script import Script\n\n\n"
+                    "def numbers(case):\n    return {'frames': len(case.records)}\n\n\n"
+                    "SCENARIO = Scenario('own', 't', lambda s: Script(s).at(0).stand_at((1.2, -0.3)).end_at(2),\n"
+                    "                    metrics=numbers)\n")
+    out = tmp_path / "out"
+    assert cli.main(["compare", "--scenarios", str(path), "--no-video", "--jobs", "1", "--out", str(out)]) == 0
+    cases = json.loads((out / "summary.json").read_text())["own"]
+    assert set(cases) == {"case1", "case2"}
+    assert all(c["frames"] > 0 and c["sim_s"] == pytest.approx(2.0, abs=0.11) for c in cases.values())
