@@ -102,7 +102,7 @@ class CellEnv:
 
     def reset(self, seed: int | None = None):
         """Back to t = 0; a new ``seed`` rebuilds the case with it (script, noise, faults)."""
-        if self._started or (seed is not None and seed != self.config.seed):
+        if self._started or self.world is None or (seed is not None and seed != self.config.seed):
             if seed is not None:
                 self.config = replace(self.config, seed=int(seed))
             self.close()
@@ -115,14 +115,23 @@ class CellEnv:
 
     def set_case(self, case: Case) -> None:
         """Switch the safety stop from the next step on (the GUI's toggle)."""
+        if not isinstance(case, Case):
+            raise ValueError(f"set_case takes a demo.safety.Case (Case.SAFETY_ON or Case.SAFETY_OFF), got {case!r}")
         check_camera(case, self.config.camera)
         self.case = case
 
     # ------------------------------------------------------------------------------------------
     def step(self, compliant: bool | None = None):
-        if not self._started or self._ended:
+        if self.world is None:
+            raise RuntimeError("CellEnv.step() after close(); call reset() to build the case again")
+        if not self._started:
+            raise RuntimeError("CellEnv.step() before reset(); call reset() first")
+        if self._ended:
             raise RuntimeError("CellEnv.step() after the case ended; call reset()")
         try:
+            if not (compliant is None or isinstance(compliant, (bool, np.bool_))):
+                # a policy's NaN or "false" is no decision: this frame is stiff, and counted
+                raise ValueError(f"step(compliant=...) takes True, False or None, got {compliant!r}")
             record, estimate = self._decide(compliant)
         except Exception as exc:  # noqa: BLE001 -- whatever failed, this frame is unintentional
             record, estimate = self._failed_frame(exc)

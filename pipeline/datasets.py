@@ -74,11 +74,24 @@ class Dataset:
 
     def __post_init__(self) -> None:
         X = np.asarray(self.X, dtype=float)
-        y = np.asarray(self.y).astype(int).reshape(-1)
+        labels = np.asarray(self.y).reshape(-1)
+        try:
+            exact = np.isin(labels.astype(float), (0.0, 1.0))
+        except (TypeError, ValueError):
+            exact = np.zeros(labels.shape, dtype=bool)
+        if not exact.all():  # a 1.7 or a NaN is no label: never truncate one into 1 or 0
+            bad = labels[~exact][:3].tolist()
+            raise InputError(f"Dataset: labels must be 0 or 1, got {bad}{' ...' if (~exact).sum() > 3 else ''}")
+        y = labels.astype(float).astype(int)
         if X.ndim != 2 or X.shape[1] != len(DATASET_COLUMNS) or X.shape[0] != y.size:
             raise InputError(f"Dataset: X must be (n, {len(DATASET_COLUMNS)}) and y (n,), got {X.shape}, {y.shape}")
-        if self.sidecar is not None and self.sidecar.t.size != y.size:
-            raise InputError(f"Dataset: sidecar has {self.sidecar.t.size} frames, data {y.size}")
+        if self.sidecar is not None:
+            s = self.sidecar
+            sizes = {"episode": np.size(s.episode), "t": np.size(s.t), "ground_truth": np.size(s.ground_truth),
+                     **{k: np.size(v) for k, v in s.extra.items()}}
+            wrong = {k: n for k, n in sizes.items() if n != y.size}
+            if wrong:
+                raise InputError(f"Dataset: sidecar columns {wrong} have not the data's {y.size} frames")
         object.__setattr__(self, "X", X)
         object.__setattr__(self, "y", y)
 
@@ -174,8 +187,11 @@ def _check_row(path: Path, line_no: int, row: list[str]) -> None:
 
 def read_sidecar(path: str | Path, n_rows: int | None = None) -> Sidecar:
     path = Path(path)
-    with path.open(newline="") as f:
-        lines = list(csv.reader(f))
+    try:
+        with path.open(newline="", encoding="utf-8") as f:
+            lines = list(csv.reader(f))
+    except UnicodeDecodeError as exc:
+        raise DatasetError(path, f"not a UTF-8 text CSV (byte {exc.start})") from None
     if not lines:
         raise DatasetError(path, f"empty file: expected a header {','.join(SIDECAR_COLUMNS)}")
     header = [h.strip() for h in lines[0]]

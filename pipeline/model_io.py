@@ -162,13 +162,21 @@ def load_model(path: str | Path, feature_set: FeatureSet | str | None = None) ->
         fail("training arrays do not match their checksum (the file was modified or corrupted)")
     try:
         X = np.array(doc["X"], dtype=float)
-        y = np.array(doc["y"], dtype=int)
+        labels = np.array(doc["y"], dtype=float)  # as written: a 0.5 must not pass as 0
     except (TypeError, ValueError) as exc:
         fail(f"training arrays are not numeric ({exc})")
-    if X.ndim != 2 or X.shape[1] != len(fs.columns) or X.shape[0] != y.size or y.size == 0:
-        fail(f"training arrays have shapes {X.shape} and {y.shape}, expected (n, {len(fs.columns)}) and (n,)")
-    if not np.isfinite(X).all() or not np.isin(y, (0, 1)).all():
+    if X.ndim != 2 or X.shape[1] != len(fs.columns) or X.shape[0] != labels.size or labels.size == 0:
+        fail(f"training arrays have shapes {X.shape} and {labels.shape}, expected (n, {len(fs.columns)}) and (n,)")
+    if not np.isfinite(X).all() or not np.isin(labels, (0.0, 1.0)).all():
         fail("training arrays hold non-finite features or labels other than 0/1")
+    y = labels.astype(int)
+    try:  # what training would refuse, a file must not bring in (one label: always intentional)
+        check_trainable(y, doc["model"], str(path.name))
+    except InputError as exc:
+        fail(str(exc))
+    for name in ("training_data", "library_versions"):
+        if not isinstance(doc[name], dict):
+            fail(f"{name} must be a JSON object, got {type(doc[name]).__name__}")
 
     saved = doc["library_versions"]
     if doc["model"] == "nn" and saved.get("scikit-learn") != sklearn.__version__:

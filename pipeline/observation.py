@@ -1,6 +1,7 @@
 """The per-frame observation: everything the method needs from one moment of the robot's senses."""
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Mapping
 
@@ -27,7 +28,8 @@ class Observation:
     - ``poi_px``: points of interest by name -> (2,) image pixels (NaN when not visible).
 
     Every value must be finite to be used: an infinite one is stored as NaN, unknown, so a
-    sensor that reports "infinitely far" can never make a frame valid.
+    sensor that reports "infinitely far" can never make a frame valid. A touch reading other than
+    0 or 1 (an error code, a half-read value) is unknown too: the pads are binary.
     """
 
     t: float
@@ -40,24 +42,49 @@ class Observation:
     poi_px: Mapping[str, np.ndarray] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        touch = np.asarray(self.touch, dtype=float).reshape(-1)
-        sensors = np.asarray(self.sensor_positions, dtype=float)
+        if not math.isfinite(_number("Observation.t", self.t)):
+            raise ValueError(f"Observation.t must be a finite time stamp (s), got {self.t!r}")
+        object.__setattr__(self, "t", float(self.t))
+        touch = _array("Observation.touch", self.touch).reshape(-1)
+        sensors = _array("Observation.sensor_positions", self.sensor_positions)
+        if sensors.size == 0 and touch.size == 0:
+            sensors = sensors.reshape(0, 3)
         if sensors.shape != (touch.size, 3):
             raise ValueError(
                 f"Observation.sensor_positions must have shape ({touch.size}, 3) to match "
                 f"touch, got {sensors.shape}"
             )
-        object.__setattr__(self, "touch", _unknown_if_infinite(touch))
+        object.__setattr__(self, "touch", np.where((touch == 0.0) | (touch == 1.0), touch, np.nan))
         object.__setattr__(self, "sensor_positions", _unknown_if_infinite(sensors))
         for name, size in (("hand_left", 3), ("hand_right", 3), ("head_px", 2), ("gaze_px", 2)):
-            value = np.asarray(getattr(self, name), dtype=float).reshape(-1)
+            value = _array(f"Observation.{name}", getattr(self, name)).reshape(-1)
             if value.size != size:
                 raise ValueError(f"Observation.{name} must have {size} values, got {value.size}")
             object.__setattr__(self, name, _unknown_if_infinite(value))
-        object.__setattr__(
-            self, "poi_px", {str(k): _unknown_if_infinite(np.asarray(v, dtype=float).reshape(2))
-                             for k, v in self.poi_px.items()}
-        )
+        if not isinstance(self.poi_px, Mapping):
+            raise ValueError(f"Observation.poi_px must map names to (2,) pixels, got {type(self.poi_px).__name__}")
+        pois = {}
+        for key, value in self.poi_px.items():
+            pixel = _array(f"Observation.poi_px[{key!r}]", value).reshape(-1)
+            if pixel.size != 2:
+                raise ValueError(f"Observation.poi_px[{key!r}] must have 2 values (pixels), got {pixel.size}")
+            pois[str(key)] = _unknown_if_infinite(pixel)
+        object.__setattr__(self, "poi_px", pois)
+
+
+def _number(name: str, value) -> float:
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number, got {value!r}") from None
+
+
+def _array(name: str, value) -> np.ndarray:
+    """``value`` as a float array, or a ValueError naming the field (not numpy's own words)."""
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be numbers of one shape, got {value!r:.80} ({exc})") from None
 
 
 def _unknown_if_infinite(values: np.ndarray) -> np.ndarray:

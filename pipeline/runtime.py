@@ -60,6 +60,9 @@ class IntentionRecognizer:
         self.smoother = MovingWindowSmoother(smoothing)
         self._inputs = self.feature_set.reduced_indices
         predict_one = getattr(classifier, "predict_one", None)
+        if predict_one is None and not callable(getattr(classifier, "predict", None)):
+            raise ValueError(f"IntentionRecognizer: the classifier must have predict_one(x) or predict(X), "
+                             f"got {type(classifier).__name__}")
         self._predict_one = predict_one or (lambda x: classifier.predict(x[None, :])[0])
 
     @classmethod

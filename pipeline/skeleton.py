@@ -22,7 +22,8 @@ class Skeleton:
 
     ``pixels`` (25 x 2, image pixels, x right / y down), ``points`` (25 x 3, metres, in the
     robot/world frame, lifted through the depth image) and ``scores`` (25, 0 = not detected).
-    Undetected keypoints carry NaN in ``pixels`` and ``points`` and score 0.
+    Undetected keypoints carry NaN in ``pixels`` and ``points`` and score 0; a non-finite score
+    is stored as 0, not detected.
     """
 
     pixels: np.ndarray
@@ -35,6 +36,8 @@ class Skeleton:
             if value.shape != shape:
                 raise ValueError(f"Skeleton.{name} must have shape {shape}, got {value.shape}")
             object.__setattr__(self, name, value)
+        # a score that is not a finite number is no detection (+inf is no certainty)
+        object.__setattr__(self, "scores", np.where(np.isfinite(self.scores), self.scores, 0.0))
         # asked for a keypoint at a time, many times per frame by the limb check: once here
         object.__setattr__(self, "_detected", (self.scores > 0) & np.isfinite(self.points).all(axis=1))
 

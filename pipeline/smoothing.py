@@ -7,20 +7,25 @@ two points of interest at the price of up to about half a window of delay.
 Fail-safe, where this project departs from a plain frame mean:
 
 - a frame whose classifier output is missing or not finite counts as 0 (unintentional);
-- history the window does not have yet counts as 0: until the window is full, the mean is
-  taken over as many frames as a full window would hold at the rate seen so far, so no single
-  frame decides at the start (a lone first frame gives a mean of 0);
+- history the window does not have counts as 0: the mean is taken over at least as many frames
+  as a full window holds at the pipeline's rate (the median of its recent frame intervals), so
+  no single frame decides, neither at the start (a lone first frame gives a mean of 0) nor after
+  a gap in the stream (a camera down for a while, a caller that skipped frames);
 - intentional needs a mean strictly above the threshold: a tie (5 of 10 frames) is doubt, and
   doubt keeps the arm stiff.
 """
 from __future__ import annotations
 
 import math
+import statistics
 from collections import deque
 from dataclasses import dataclass
 
 # Frames exactly one window old are out; this absorbs time-stamp rounding (e.g. 0.1 s steps).
 _TIME_TOLERANCE_S = 1e-9
+# The pipeline's rate is the median of this many recent frame intervals: a gap does not move it,
+# a lasting change of rate does within a few seconds.
+_RATE_INTERVALS = 16
 
 
 @dataclass(frozen=True)
@@ -31,6 +36,10 @@ class SmoothingConfig:
     threshold: float = 0.5
 
     def __post_init__(self) -> None:
+        for name in ("window_s", "threshold"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ValueError(f"SmoothingConfig.{name} must be a number, got {value!r}")
         if not (math.isfinite(self.window_s) and self.window_s > 0):
             raise ValueError(f"SmoothingConfig.window_s must be finite and > 0, got {self.window_s}")
         if not (0.0 <= self.threshold <= 1.0):
@@ -54,8 +63,7 @@ class MovingWindowSmoother:
         self._frames: deque[tuple[float, int]] = deque()
         self._ones = 0
         self._last_t: float | None = None
-        self._first_t: float | None = None
-        self._n_seen = 0
+        self._intervals: deque[float] = deque(maxlen=_RATE_INTERVALS)
 
     @property
     def last_t(self) -> float | None:
@@ -67,32 +75,29 @@ class MovingWindowSmoother:
         t = float(t)
         if not math.isfinite(t):
             raise ValueError(f"smoother: time stamp must be finite, got {t}")
-        if self._last_t is not None and t < self._last_t:
-            raise ValueError(f"smoother: time stamps must not decrease: {t} after {self._last_t}")
+        if self._last_t is not None and not t > self._last_t:  # a frame again adds no evidence
+            raise ValueError(f"smoother: time stamps must increase: {t} after {self._last_t}")
+        if self._last_t is not None:
+            self._intervals.append(t - self._last_t)
         self._last_t = t
-        if self._first_t is None:
-            self._first_t = t
-        self._n_seen += 1
         value = 1 if _is_one(raw) else 0
         self._frames.append((t, value))
         self._ones += value
         oldest_allowed = t - self.config.window_s + _TIME_TOLERANCE_S
         while self._frames[0][0] < oldest_allowed:
             self._ones -= self._frames.popleft()[1]
-        mean = self._ones / self._denominator(t)
+        mean = self._ones / self._denominator()
         return SmoothedOutput(mean, mean > self.config.threshold)
 
-    def _denominator(self, t: float) -> float:
-        """The frames in the window, plus those a full window would hold before the first one."""
+    def _denominator(self) -> float:
+        """The frames in the window, or as many as a full window holds at the pipeline's rate if
+        that is more (the frames it lacks count as 0)."""
         n = len(self._frames)
-        missing_s = self._first_t - (t - self.config.window_s)  # window time before the first frame
-        if missing_s <= _TIME_TOLERANCE_S:
-            return n
-        if self._n_seen < 2:
+        if not self._intervals:
             return math.inf  # no rate known yet: the whole window is missing history
-        period_s = (t - self._first_t) / (self._n_seen - 1)
-        # virtual frames at first_t - k * period that the window (t - w, t] would still hold
-        return n + max(0, math.ceil(missing_s / period_s - 1e-6) - 1)
+        period_s = statistics.median(self._intervals)
+        # frames at t, t - p, t - 2p, ... inside (t - w, t]
+        return max(n, math.ceil(self.config.window_s / period_s - 1e-6))
 
 
 def _is_one(raw) -> bool:
@@ -105,6 +110,9 @@ def _is_one(raw) -> bool:
 
 def smooth_series(t_s, raw, config: SmoothingConfig | None = None) -> tuple[list[float], list[bool]]:
     """Smooth a whole recorded series offline; returns (means, intentional) per frame."""
+    t_s, raw = list(t_s), list(raw)
+    if len(t_s) != len(raw):
+        raise ValueError(f"smooth_series: {len(t_s)} time stamps but {len(raw)} outputs")
     smoother = MovingWindowSmoother(config)
     outputs = [smoother.update(t, r) for t, r in zip(t_s, raw)]
     return [o.mean for o in outputs], [o.intentional for o in outputs]

@@ -9,6 +9,7 @@ from pathlib import Path
 
 from demo.case import CaseConfig, CaseResult, run_case
 from demo.recording.case_video import VideoConfig
+from demo.recording.metrics import to_json_safe
 from demo.safety import Case
 from demo.sensors.faults import parse_fault
 from pipeline.errors import USER_ERRORS, InputError
@@ -70,7 +71,7 @@ def scenario_numbers(scenario, result) -> dict:
         numbers = scenario.metrics(result)
         if not isinstance(numbers, Mapping):
             raise TypeError(f"it returned a {type(numbers).__name__}, not a dict")
-        return dict(numbers)
+        return to_json_safe(dict(numbers), "metrics")  # what summary.json can hold, checked now
     except Exception as exc:  # noqa: BLE001 -- the user's function, after the simulation
         problem = f"{type(exc).__name__}: {exc}"
         warnings.warn(f"scenario {scenario.name!r}: its metrics failed ({problem}); summary.json has "

@@ -35,6 +35,12 @@ class Scenario:
     metrics: Callable[[Any], dict] = GENERIC
 
     def __post_init__(self) -> None:
+        name = self.name
+        # the name is the scenario's output folder: one plain path segment
+        if not isinstance(name, str) or not name.strip() or name in (".", "..") or any(c in name for c in "/\\\0"):
+            raise ValueError(f"Scenario name must be a plain folder name (no '/', not '.' or '..'), got {name!r}")
+        if not isinstance(self.build, str):
+            raise ValueError(f"Scenario build must be a build's name (demo/human/builds.py), got {self.build!r}")
         object.__setattr__(self, "metrics", resolve(self.metrics))
 
 

@@ -236,3 +236,25 @@ def test_compare_takes_a_metrics_function_of_its_own_numbers(tmp_path):
     cases = json.loads((out / "summary.json").read_text())["own"]
     assert set(cases) == {"case1", "case2"}
     assert all(c["frames"] > 0 and c["sim_s"] == pytest.approx(2.0, abs=0.11) for c in cases.values())
+
+
+@pytest.mark.parametrize("name", ["..", ".", "", "a/b", 3])
+def test_a_scenario_name_is_one_plain_folder_name(name):
+    from demo.scenarios import Scenario
+
+    with pytest.raises(ValueError, match="plain folder name"):
+        Scenario(name, "t", lambda s: None)
+
+
+def test_a_scenario_build_is_a_name_and_metrics_must_fit_json():
+    from types import SimpleNamespace
+
+    from demo.runs.cases import scenario_numbers
+    from demo.scenarios import Scenario
+
+    with pytest.raises(ValueError, match="build must be a build's name"):
+        Scenario("x", "t", lambda s: None, build=["male_p50"])
+    odd = Scenario("x", "t", lambda s: None, metrics=lambda case: {"frames": {1, 2}})
+    with pytest.warns(UserWarning, match="its metrics failed"):
+        numbers = scenario_numbers(odd, SimpleNamespace(records=[]))
+    assert "metrics" in numbers["metrics_error"]

@@ -177,3 +177,33 @@ def test_a_frozen_camera_during_the_distraction_does_not_defeat_the_stop(tmp_pat
     assert all(r.fault == "camera_freeze@11-15.5" for r in frozen)
     assert all(r.stiffness == "stiff" for r in frozen if r.t > 11.6)
     assert summary["invalid_frames"] >= len(frozen) and summary["faults"] == ["camera_freeze@11-15.5"]
+
+
+@pytest.mark.parametrize("decision", [math.nan, "false", "0", 1])
+def test_a_policy_decision_that_is_not_a_bool_is_a_stiff_frame(decision):
+    """step(compliant=...) from a user's policy: NaN or a string is no decision, and a
+    truthiness test would have made the arm compliant on every frame."""
+    with env_with(AlwaysIntentional()) as env:
+        env.reset()
+        records = []
+        terminated = False
+        while not terminated:
+            _, _, terminated, _, info = env.step(compliant=decision)
+            records.append(info["record"])
+        errors = list(env.errors)
+    assert all(r.stiffness == "stiff" and "step(compliant=...)" in r.problem for r in records)
+    assert len(errors) == len(records)
+
+
+def test_the_env_says_what_is_wrong_with_a_call():
+    env = CellEnv(GUIDE, CaseConfig(video=None, progress=False, physics_hz=250.0))
+    with pytest.raises(RuntimeError, match="before reset"):
+        env.step()
+    with pytest.raises(ValueError, match="set_case takes a demo.safety.Case"):
+        env.set_case("case2")
+    env.close()
+    with pytest.raises(RuntimeError, match="after close"):
+        env.step()
+    env.reset()  # builds the case again
+    env.step()
+    env.close()

@@ -78,3 +78,30 @@ def test_training_needs_both_labels():
     data = dataset()
     with pytest.raises(ValueError, match="needs both labels"):
         train_model(Dataset(data.X, np.zeros(len(data), dtype=int)), "knn11")
+
+
+def test_a_consistent_file_that_training_would_refuse_is_refused(tmp_path):
+    """Edited with its checksum made again: one label only (a robot that says intentional to every
+    valid frame), a label of 0.5, too few rows for kNN-11, metadata that is not an object."""
+    from pipeline.model_io import _arrays_sha256
+
+    path = tmp_path / "model.json"
+    save_model(train_model(dataset(), "knn11", "all"), path)
+    original = json.loads(path.read_text())
+
+    def edited(name, **changes):
+        doc = {**original, **changes}
+        doc["arrays_sha256"] = _arrays_sha256(doc["X"], doc["y"])
+        (tmp_path / name).write_text(json.dumps(doc))
+        return tmp_path / name
+
+    with pytest.raises(ModelFileError, match="needs both labels"):
+        load_model(edited("ones.json", y=[1] * len(original["y"])))
+    with pytest.raises(ModelFileError, match="labels other than 0/1"):
+        load_model(edited("half.json", y=[0.5] + original["y"][1:]))
+    with pytest.raises(ModelFileError, match="needs at least 11 rows, has 5"):
+        load_model(edited("few.json", X=original["X"][:5], y=[0, 1, 0, 1, 0]))
+    with pytest.raises(ModelFileError, match="training_data must be a JSON object"):
+        load_model(edited("meta.json", training_data=[1, 2]))
+    with pytest.raises(ValueError, match=r"labels must be 0 or 1, got \[1.7"):
+        Dataset(np.zeros((2, 5)), [1.7, 0.0])

@@ -95,3 +95,39 @@ def test_from_model_file(tmp_path):
     assert rec.update(observation(0.0)).raw == 1
     rec.reset()
     assert rec.update(observation(0.0, AWAY)).raw == 0
+
+
+@pytest.mark.parametrize("touch", [(255.0, 0.0), (2.0, 0.0), (0.5, 0.0), (0.999, 0.0)])
+def test_a_touch_reading_other_than_0_or_1_is_unknown_hence_unintentional(touch):
+    """An error code or a half-read value from the pads is no touch to trust."""
+    assert np.isnan(observation(0.0, touch=touch).touch[0])
+    rec = recognizer()
+    estimates = [rec.update(observation(0.1 * k, touch=touch)) for k in range(20)]
+    assert not any(e.valid or e.intentional for e in estimates)
+    good = recognizer()
+    assert [good.update(observation(0.1 * k)) for k in range(20)][-1].intentional  # the same with a 1
+
+
+def test_a_skeleton_score_of_infinity_is_no_detection():
+    from pipeline.perception_input import build_observation
+    from pipeline.skeleton import Skeleton
+
+    points = np.tile(ELSEWHERE, (25, 1))
+    sure = Skeleton(np.full((25, 2), 100.0), points, np.full(25, np.inf))
+    assert sure.n_detected == 0 and (sure.scores == 0).all()
+    obs = build_observation(0.0, np.array([1.0, 0.0]), SENSORS, [sure], HEAD, AT_TOOL, POIS)
+    assert np.isnan(obs.hand_left).all() and np.isnan(obs.hand_right).all()
+
+
+def test_bad_fields_are_named_at_construction():
+    with pytest.raises(ValueError, match=r"Observation.poi_px\['tool_tip'\] must have 2 values"):
+        Observation(0.0, np.zeros(2), SENSORS, poi_px={"tool_tip": (1.0, 2.0, 3.0)})
+    with pytest.raises(ValueError, match="Observation.poi_px must map names"):
+        Observation(0.0, np.zeros(2), SENSORS, poi_px=[(1.0, 2.0)])
+    with pytest.raises(ValueError, match="Observation.t must be a number"):
+        Observation(None, np.zeros(2), SENSORS)
+    with pytest.raises(ValueError, match="Observation.sensor_positions must be numbers"):
+        Observation(0.0, np.zeros(2), [[0.0, 0.0, 1.0], [0.0, 1.0]])
+    assert Observation(0.0, [], []).touch.size == 0  # no pads at all: shapes (0,) and (0, 3)
+    with pytest.raises(ValueError, match="predict_one"):
+        IntentionRecognizer(None)

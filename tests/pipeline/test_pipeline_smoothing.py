@@ -69,11 +69,30 @@ def test_a_brief_gaze_flick_is_hidden():
 def test_bad_time_and_config():
     smoother = MovingWindowSmoother()
     smoother.update(1.0, 1)
-    with pytest.raises(ValueError, match="must not decrease"):
+    with pytest.raises(ValueError, match="must increase"):
         smoother.update(0.5, 1)
+    with pytest.raises(ValueError, match="must increase"):  # the same frame again
+        smoother.update(1.0, 1)
     with pytest.raises(ValueError, match="finite"):
         smoother.update(math.nan, 1)
     with pytest.raises(ValueError, match="window_s"):
         SmoothingConfig(window_s=0.0)
     with pytest.raises(ValueError, match="threshold"):
         SmoothingConfig(threshold=1.5)
+
+
+def test_after_a_gap_no_single_frame_decides():
+    """A stream that stops for 5 s (a camera down, a caller that skipped frames): the frames the
+    window lacks count as 0, as at the start, at the rate the stream had."""
+    smoother = MovingWindowSmoother()
+    assert [smoother.update(0.1 * k, 1).intentional for k in range(10)][-1]
+    after = [smoother.update(5.1 + 0.1 * k, 1) for k in range(7)]
+    assert [o.intentional for o in after] == [False] * 5 + [True] * 2  # 6 of 10 frames, as at the start
+    assert after[0].mean == pytest.approx(0.1)
+
+
+def test_series_and_config_are_checked():
+    with pytest.raises(ValueError, match="3 time stamps but 2 outputs"):
+        smooth_series([0.0, 0.25, 0.5], [1, 1])
+    with pytest.raises(ValueError, match="window_s must be a number"):
+        SmoothingConfig(window_s="1")
