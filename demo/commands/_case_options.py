@@ -38,17 +38,11 @@ def check_case_options(args, scenarios=()) -> CaseOptions:
     """Every option checked (files there and of the right kind, faults parsed and acting within
     ``scenarios``, the output folder free or cleared: last, once all else holds), so a mistake
     costs no simulation and no earlier output."""
-    from demo.commands._checks import dataset_file, input_file, non_negative_int, output_dir
+    from demo.commands._checks import input_file, non_negative_int, output_dir, training_data
     from demo.runs.outputs import prepare_output_folder
 
     non_negative_int(args.seed, "--seed")
-    train_data = dataset_file(args.train_data, "--train-data")
-    if train_data is not None:
-        from pipeline.datasets import read_dataset
-        from pipeline.model_io import check_trainable
-
-        dataset = read_dataset(train_data, sidecar=False)  # a malformed file: its line and column now
-        check_trainable(dataset.y, "knn11", Path(train_data).name)  # too few rows, one label: now, not later
+    train_data = training_data(args.train_data, "--train-data")
     model_file = None
     if args.model is not None:
         from pipeline.model_io import load_model
@@ -57,34 +51,34 @@ def check_case_options(args, scenarios=()) -> CaseOptions:
         load_model(model_file)
     faults = parse_faults(args.fault)
     check_fault_windows(faults, scenarios, args.seed)
+    faults = tuple(f.spec for f in faults)
     out = output_dir(prepare_output_folder(args.out, args.overwrite), "--out")
     return CaseOptions(out, args.seed, None if train_data is None else str(train_data),
                        None if model_file is None else str(model_file), faults, not args.no_video)
 
 
-def parse_faults(specs) -> tuple[str, ...]:
-    """The --fault options, each checked now, pads named by the robot's URDF."""
+def parse_faults(specs) -> list:
+    """The --fault options parsed (each ``.spec`` the stripped text), checked now, pads named by
+    the robot's URDF."""
     from demo.sensors.faults import check_targets, parse_fault
 
     faults = [parse_fault(spec) for spec in specs]
     check_targets(faults)
-    return tuple(s.strip() for s in specs)
+    return faults
 
 
 def check_fault_windows(faults, scenarios, seed: int) -> None:
     """A fault whose window starts after every scenario has ended would never act: refused, as
     the sweep refuses it, rather than listed in the summary as if it had."""
     from demo.case import case_seeds
-    from demo.sensors.faults import parse_fault
 
     if not faults or not scenarios:
         return
     script_seed = case_seeds(seed)["script"]
     longest = max(scenario.script(script_seed).duration for scenario in scenarios)
-    for spec in faults:
-        fault = parse_fault(spec)
+    for fault in faults:
         if fault.t0 >= longest:
-            raise InputError(f"--fault {spec!r}: the window starts at or after the end of the scenario "
+            raise InputError(f"--fault {fault.spec!r}: the window starts at or after the end of the scenario "
                              f"({longest:g} s), so the fault would never act")
 
 

@@ -69,6 +69,19 @@ def dataset_file(value, option: str):
     return path
 
 
+def training_data(value, option: str):
+    """A training CSV (or "default"/None) that reads and that kNN-11 can be trained on: too few
+    rows or one label are said now, before any work (and before --overwrite clears anything)."""
+    path = dataset_file(value, option)
+    if path is None or str(path) == "default":
+        return path
+    from pipeline.datasets import read_dataset
+    from pipeline.model_io import check_trainable
+
+    check_trainable(read_dataset(path, sidecar=False).y, "knn11", path.name)  # a malformed file: its line now
+    return path
+
+
 def non_negative_int(value: int, option: str) -> int:
     if value < 0:
         raise InputError(f"{option} must be >= 0, got {value}")

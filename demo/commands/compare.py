@@ -28,7 +28,7 @@ def run(args) -> int:
     from demo.runs.outputs import write_run_json
 
     specs = no_empty(tuple(n.strip() for n in args.scenarios.split(",") if n.strip()), "--scenarios")
-    loaded = [scenarios.load(spec) for spec in specs]  # unknown or broken ones fail here, before anything runs
+    loaded = [scenarios.load(spec, in_cell=True) for spec in specs]  # unknown or broken ones fail here, before anything runs
     names = [s.name for s in loaded]
     twice = sorted({name for name in names if names.count(name) > 1})
     if twice:  # each scenario writes into DIR/<name>/: two of one name would overwrite each other

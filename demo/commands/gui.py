@@ -29,15 +29,10 @@ def run(args) -> int:
 
     if not (math.isfinite(args.pipeline_hz) and args.pipeline_hz > 0):
         raise InputError(f"--pipeline-hz must be > 0, got {args.pipeline_hz}")
-    from demo.commands._checks import dataset_file, non_negative_int
+    from demo.commands._checks import non_negative_int, training_data
 
     non_negative_int(args.seed, "--seed")
-    if args.train_data is not None and str(args.train_data) != "default":
-        from pipeline.datasets import read_dataset
-        from pipeline.model_io import check_trainable
-
-        path = dataset_file(args.train_data, "--train-data")  # the options first, then the display
-        check_trainable(read_dataset(path, sidecar=False).y, "knn11", path.name)
+    training_data(args.train_data, "--train-data")  # the options first, then the display
     try:
         check_display()  # before training: fail in a blink, not after the model is built
         from demo.classifier import train_robot_model

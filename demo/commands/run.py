@@ -29,7 +29,7 @@ def run(args) -> int:
     from demo.runs.outputs import write_run_json
     from demo.runs.pool import interruptible
 
-    scenario = scenarios.load(args.scenario)
+    scenario = scenarios.load(args.scenario, in_cell=True)
     options = check_case_options(args, [scenario])
     case = Case.from_switch(args.safety)
     write_run_json(options.out, scenarios=[scenario.name], cases=[case.file_stem], **run_json_fields(options))

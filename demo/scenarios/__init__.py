@@ -54,16 +54,18 @@ def is_path(name: str) -> bool:
     return str(name).endswith(".py") or "/" in str(name) or os.sep in str(name)
 
 
-def load(name: str) -> Scenario:
+def load(name: str, in_cell: bool = False) -> Scenario:
     """The ``SCENARIO`` of module ``demo.scenarios.<name>``, or of the Python file ``name``;
-    checked before any simulation (see :func:`check`), with one clear error."""
+    checked before any simulation (see :func:`check`), with one clear error. ``in_cell`` also
+    sets its person up in a bare cell (:func:`check_in_cell`): what the commands do once, before
+    any work, not every later load of the same scenario (each case's worker loads it again)."""
     if is_path(name):
-        return check(_load_file(Path(name).expanduser()), Path(name).stem, str(name))
+        return check(_load_file(Path(name).expanduser()), Path(name).stem, str(name), in_cell)
     if name not in available():
         raise InputError(f"unknown scenario {name!r}; available: {', '.join(available())} "
                          "(or give the path of a scenario file, e.g. ~/my_scenarios/x.py)")
     module = importlib.import_module(f"{__name__}.{name}")
-    return check(getattr(module, "SCENARIO", None), name, f"demo/scenarios/{name}.py")
+    return check(getattr(module, "SCENARIO", None), name, f"demo/scenarios/{name}.py", in_cell)
 
 
 def _load_file(path: Path):
@@ -84,9 +86,9 @@ def _load_file(path: Path):
     return getattr(module, "SCENARIO", None)
 
 
-def check(scenario, stem: str, where: str) -> Scenario:
+def check(scenario, stem: str, where: str, in_cell: bool = False) -> Scenario:
     """A scenario that will run to the end: defined, named as its file, its script builds, and
-    its script has the marks its metrics need."""
+    its script has the marks its metrics need (``in_cell``: and the names it uses exist)."""
     if not isinstance(scenario, Scenario):
         raise InputError(f"{where} defines no SCENARIO = Scenario(...)")
     if scenario.name != stem:
@@ -103,7 +105,8 @@ def check(scenario, stem: str, where: str) -> Scenario:
     if missing:
         raise InputError(f"{where}: its metrics {getattr(scenario.metrics, 'name', '')!r} need the marks "
                          f"{list(scenario.metrics.marks)} in the script, missing {missing}")
-    check_in_cell(scenario, script, where)
+    if in_cell:
+        check_in_cell(scenario, script, where)
     return scenario
 
 

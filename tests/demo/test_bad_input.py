@@ -49,19 +49,23 @@ def script(seed):
 
 SCENARIO = Scenario("{name}", "odd", script, build="{build}")
 """
-ODD_SCRIPTS = {
-    "odd_link": '.reach("right", "right_wristt")',
-    "odd_poi": '.look_at("no_such_poi")',
-    "odd_toward": '.reach("right", "right_wrist").at(1.4).grasp("right").guide("right", toward="nowhere")',
-    "odd_part": '.bump("nose_tip", "right_wrist")',
-    "odd_build": "",
-    "odd_task_pois": "",
-    "odd_nan_stand": '.stand_at((float("nan"), 0.0))',
-    "odd_inf_end": '.end_at(float("inf"))',
-    "odd_speed": '.reach("right", "right_wrist").at(1.4).grasp("right").guide("right", toward="workpiece", speed=float("nan"))',
-    "odd_push": '.bump("torso", "right_wrist", push_m=-1)',
-    "odd_variability": "",
+# each a scenario wrong in one name or number: its script's actions, and what the one line says
+ODD = {
+    "odd_link": ('.reach("right", "right_wristt")', "'right_wristt' is neither a point of interest"),
+    "odd_poi": ('.look_at("no_such_poi")', "'no_such_poi' is neither a point of interest"),
+    "odd_toward": ('.reach("right", "right_wrist").at(1.4).grasp("right").guide("right", toward="nowhere")',
+                   "'nowhere' is neither a point of interest"),
+    "odd_part": ('.bump("nose_tip", "right_wrist")', "no body part 'nose_tip'"),
+    "odd_build": ("", "unknown body build 'giant'"),
+    "odd_nan_stand": ('.stand_at((float("nan"), 0.0))', "stand_at x must be a finite number"),
+    "odd_inf_end": ('.end_at(float("inf"))', "Script.end_at: time (s) must be a finite"),
+    "odd_speed": ('.reach("right", "right_wrist").at(1.4).grasp("right").guide("right", toward="workpiece", '
+                  'speed=float("nan"))', "guide speed must be a finite number"),
+    "odd_push": ('.bump("torso", "right_wrist", push_m=-1)', "bump push_m must be > 0, got -1.0"),
+    "odd_task_pois": ("", "task_pois ['nothing'] are not points"),
+    "odd_variability": ("", "variability must be a finite number"),
 }
+ODD_SCRIPTS = {name: script for name, (script, _) in ODD.items()}
 ODD_BUILDS = {"odd_build": "giant"}
 ODD_ARGS = {"odd_task_pois": ', task_pois=("nothing",)', "odd_variability": ', variability=float("nan")'}
 
@@ -123,23 +127,14 @@ CASES = [
      "few.csv: knn11 needs at least 11 rows, has 3"),
     (["compare", "--scenarios", "{dir}/twin.py,{dir}/other/twin.py", "--out", "{dir}/o"],
      "more than one scenario named 'twin'"),
-    (["run", "{dir}/odd_link.py", "--safety", "on", "--out", "{dir}/o"], "'right_wristt' is neither a point of interest"),
-    (["run", "{dir}/odd_poi.py", "--safety", "on", "--out", "{dir}/o"], "'no_such_poi' is neither a point of interest"),
-    (["run", "{dir}/odd_toward.py", "--safety", "on", "--out", "{dir}/o"], "'nowhere' is neither a point of interest"),
-    (["run", "{dir}/odd_part.py", "--safety", "on", "--out", "{dir}/o"], "no body part 'nose_tip'"),
-    (["run", "{dir}/odd_build.py", "--safety", "on", "--out", "{dir}/o"], "unknown body build 'giant'"),
-    (["run", "{dir}/odd_nan_stand.py", "--safety", "on", "--out", "{dir}/o"], "stand_at x must be a finite number"),
-    (["run", "{dir}/odd_inf_end.py", "--safety", "on", "--out", "{dir}/o"], "Script.end_at: time (s) must be a finite"),
-    (["run", "{dir}/odd_speed.py", "--safety", "on", "--out", "{dir}/o"], "guide speed must be a finite number"),
-    (["run", "{dir}/odd_push.py", "--safety", "on", "--out", "{dir}/o"], "bump push_m must be > 0, got -1.0"),
-    (["run", "{dir}/odd_task_pois.py", "--safety", "on", "--out", "{dir}/o"], "task_pois ['nothing'] are not points"),
-    (["run", "{dir}/odd_variability.py", "--safety", "on", "--out", "{dir}/o"], "variability must be a finite number"),
     (["run", "body_collision", "--safety", "on", "--out", "{dir}/o", "--fault", "pad_delay:0.5@20-30"],
      "the window starts at or after the end of the scenario (10 s)"),
     (["compare", "--out", "{dir}/o", "--fault", "camera_drop@25-30"], "the end of the scenario (20 s)"),
     (["gui", "--train-data", "{dir}/missing.csv"], "--train-data {dir}/missing.csv: file not found"),  # not "no display"
     (["gui", "--train-data", "{dir}/one_class.csv"], "needs both labels"),
 ]
+CASES += [(["run", f"{{dir}}/{name}.py", "--safety", "on", "--out", "{dir}/o"], message)
+          for name, (_, message) in ODD.items()]
 
 
 @pytest.mark.parametrize("argv, message", CASES, ids=[" ".join(a[:2]) + f" #{i}" for i, (a, _) in enumerate(CASES)])
