@@ -10,6 +10,12 @@ import numpy as np
 NAN3 = np.full(3, np.nan)
 NAN2 = np.full(2, np.nan)
 
+# A pixel coordinate farther than this from the image origin is no measurement (no camera image is
+# 100 000 pixels wide; the gaze point G lies a gaze vector's length from H): it is unknown. Without
+# it a head pixel of 1e300 put every point of interest in one direction, an angle of 0 to each:
+# "looking at the task" on a valid frame.
+MAX_PIXEL_ABS = 1e5
+
 # Names of the two points of interest that are the user's own hands (their gaze angles are gated).
 LEFT_HAND_POI = "left_hand"
 RIGHT_HAND_POI = "right_hand"
@@ -28,7 +34,8 @@ class Observation:
     - ``poi_px``: points of interest by name -> (2,) image pixels (NaN when not visible).
 
     Every value must be finite to be used: an infinite one is stored as NaN, unknown, so a
-    sensor that reports "infinitely far" can never make a frame valid. A touch reading other than
+    sensor that reports "infinitely far" can never make a frame valid; so is a pixel coordinate
+    beyond ``MAX_PIXEL_ABS`` (1e5) in magnitude. A touch reading other than
     0 or 1 (an error code, a half-read value) is unknown too: the pads are binary.
     """
 
@@ -60,7 +67,8 @@ class Observation:
             value = _array(f"Observation.{name}", getattr(self, name)).reshape(-1)
             if value.size != size:
                 raise ValueError(f"Observation.{name} must have {size} values, got {value.size}")
-            object.__setattr__(self, name, _unknown_if_infinite(value))
+            known = _unknown_if_implausible_px if name.endswith("_px") else _unknown_if_infinite
+            object.__setattr__(self, name, known(value))
         if not isinstance(self.poi_px, Mapping):
             raise ValueError(f"Observation.poi_px must map names to (2,) pixels, got {type(self.poi_px).__name__}")
         pois = {}
@@ -68,7 +76,7 @@ class Observation:
             pixel = _array(f"Observation.poi_px[{key!r}]", value).reshape(-1)
             if pixel.size != 2:
                 raise ValueError(f"Observation.poi_px[{key!r}] must have 2 values (pixels), got {pixel.size}")
-            pois[str(key)] = _unknown_if_infinite(pixel)
+            pois[str(key)] = _unknown_if_implausible_px(pixel)
         object.__setattr__(self, "poi_px", pois)
 
 
@@ -85,6 +93,13 @@ def _array(name: str, value) -> np.ndarray:
         return np.asarray(value, dtype=float)
     except (TypeError, ValueError) as exc:
         raise ValueError(f"{name} must be numbers of one shape, got {value!r:.80} ({exc})") from None
+
+
+def _unknown_if_implausible_px(values: np.ndarray) -> np.ndarray:
+    """Pixels: NaN where infinite or beyond ``MAX_PIXEL_ABS`` (NaN stays NaN)."""
+    with np.errstate(invalid="ignore"):
+        far = ~(np.abs(values) <= MAX_PIXEL_ABS) & ~np.isnan(values)
+    return np.where(far, np.nan, values) if far.any() else values
 
 
 def _unknown_if_infinite(values: np.ndarray) -> np.ndarray:

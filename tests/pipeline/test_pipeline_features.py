@@ -184,6 +184,22 @@ def test_missing_inputs_make_the_frame_invalid_only_where_needed(change, valid):
         assert np.isnan(f.reduced).any()
 
 
+@pytest.mark.parametrize("change", [
+    dict(head=(1e300, 100.0)), dict(head=(1e300, 1e300), gaze=(-1e300, -1e300)), dict(gaze=(100.0, -2e5)),
+    dict(screen=(1e300, 0.0)),
+])
+def test_absurd_pixels_are_unknown_not_an_angle_of_zero(change):
+    # a head pixel of 1e300 put every point of interest in one direction from it: alpha' = 0, a look
+    # at the task, on a valid frame
+    (f,) = features(frame(touched=[0], **change))
+    assert not f.valid and np.isnan(f.alpha)
+
+
+def test_pixels_outside_the_image_but_plausible_are_kept():
+    (f,) = features(frame(touched=[0], gaze=(3000.0, 100.0), screen=(-900.0, 0.0)))
+    assert f.valid and f.alpha == pytest.approx(ALPHA_LEFT)
+
+
 def test_non_finite_touch_reading_is_invalid_unless_touch_is_unused():
     touch = np.array([0.0, 0.0, np.nan, 0.0])
     obs = Observation(0.0, touch, SENSORS, LEFT, RIGHT, HEAD, GAZE, POIS)
