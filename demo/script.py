@@ -37,16 +37,26 @@ from typing import ClassVar, Sequence, Union
 
 import numpy as np
 
-from demo.script_values import finite as _finite
+from demo import script_values as _v
 from demo.script_values import non_negative as _non_negative
-from demo.script_values import point_2d as _point_2d
 from demo.script_values import positive as _positive
-from demo.script_values import target as _target
 
 Target = Union[str, tuple[float, float, float]]
 HANDS = ("left", "right")
 DEFAULT_TASK_POIS = ("tool_tip", "workpiece", "screen", "left_hand", "right_hand")
 LOOK_AWAY_DIRECTIONS = ("left", "right", "up", "down", "back")
+
+
+def _name(what: str, value) -> str:
+    if not isinstance(value, str) or not value:
+        raise ValueError(f"{what} must be a name (a string), got {value!r}")
+    return value
+
+
+def _target(what: str, value):
+    """A target name, or a 3D point (m) within the cell."""
+    value = _v.target(value, what)
+    return value if isinstance(value, str) else _v.in_cell(what, value)
 
 
 def _hand(hand: str) -> str:
@@ -241,31 +251,33 @@ class Script:
         return tuple(float(v) for v in self.rng.normal(0.0, scale * self.variability, n))
 
     def stand_at(self, xy, yaw: float = 0.0) -> "Script":
-        return self._add(StandAt(self._cursor, _point_2d("stand_at", xy), _finite("stand_at yaw", yaw)))
+        return self._add(StandAt(self._cursor, _v.point_2d("stand_at", xy), _v.angle("stand_at yaw", yaw)))
 
     def walk_to(self, xy, yaw: float | None = None, speed: float = 0.8) -> "Script":
-        yaw = None if yaw is None else _finite("walk_to yaw", yaw)
-        return self._add(WalkTo(self._cursor, _point_2d("walk_to", xy), yaw,
-                                _positive("walk_to speed", speed)))
+        yaw = None if yaw is None else _v.angle("walk_to yaw", yaw)
+        return self._add(WalkTo(self._cursor, _v.point_2d("walk_to", xy), yaw, _v.speed("walk_to speed", speed)))
 
     def bump(self, part: str, robot_link: str, duration: float = 2.0, push_m: float = 0.08,
              force_n: float = 100.0) -> "Script":
-        return self._add(Bump(self._cursor, str(part), str(robot_link), _positive("bump duration", duration),
-                              _positive("bump push_m", push_m), _positive("bump force_n", force_n)))
+        return self._add(Bump(self._cursor, _name("bump part", part), _name("bump robot_link", robot_link),
+                              _v.hold_s("bump duration", duration),
+                              _positive("bump push_m", push_m, _v.MAX_PUSH_M, "metres"),
+                              _positive("bump force_n", force_n, _v.MAX_FORCE_N, "newtons")))
 
     def rest_elbow(self, hand: str, robot_link: str, duration: float = 6.0, force_n: float = 15.0) -> "Script":
         """Rest the elbow of ``hand``'s arm on ``robot_link``, lightly (``force_n``), for ``duration`` s:
         a bump with that elbow (stand side-on to the link) that steps back over its last 0.8 s."""
-        duration = _positive("rest_elbow duration", duration)
-        return self._add(Bump(self._cursor, f"{_hand(hand)}_elbow", str(robot_link), duration, 0.05,
-                              _positive("rest_elbow force_n", force_n), min(0.8, 0.4 * duration)))
+        duration = _v.hold_s("rest_elbow duration", duration)
+        return self._add(Bump(self._cursor, f"{_hand(hand)}_elbow", _name("rest_elbow robot_link", robot_link),
+                              duration, 0.05, _positive("rest_elbow force_n", force_n, _v.MAX_FORCE_N, "newtons"),
+                              min(0.8, 0.4 * duration)))
 
     def reach(self, hand: str, target, duration: float = 1.0) -> "Script":
-        return self._add(Reach(self._cursor, _hand(hand), _target(target), _positive("reach duration", duration),
-                               self._jitter(self.reach_jitter_m, 3)))
+        return self._add(Reach(self._cursor, _hand(hand), _target("reach target", target),
+                               _v.motion_s("reach duration", duration), self._jitter(self.reach_jitter_m, 3)))
 
     def grasp(self, hand: str, link: str | None = None) -> "Script":
-        return self._add(Grasp(self._cursor, _hand(hand), link))
+        return self._add(Grasp(self._cursor, _hand(hand), None if link is None else _name("grasp link", link)))
 
     def guide(self, hand: str, path=None, velocity=None, toward: str | None = None, speed: float = 0.05,
               duration: float = 4.0) -> "Script":
@@ -273,33 +285,43 @@ class Script:
         if len(given) != 1:
             raise ValueError(f"guide needs exactly one of path, velocity or toward; got {given or 'none'}")
         if path is not None:
-            path = tuple(_target(point) for point in path)
-            if not path or any(isinstance(point, str) for point in path):
+            if isinstance(path, str) or np.ndim(path) != 2:
+                raise ValueError(f"guide path must be a non-empty list of 3D points (m), got {path!r}")
+            path = tuple(_v.in_cell("guide path point", _v.point_3d("guide path point", point)) for point in path)
+            if not path:
                 raise ValueError("guide path must be a non-empty list of 3D points (m)")
         if velocity is not None:
-            velocity = _target(velocity)
-        return self._add(Guide(self._cursor, _hand(hand), path, velocity, toward, _positive("guide speed", speed),
-                               _positive("guide duration", duration)))
+            velocity = _v.point_3d("guide velocity (m/s)", velocity)
+            _v.speed("guide velocity's length (m/s)", max(float(np.linalg.norm(velocity)), 1e-300))
+        if toward is not None:
+            toward = _target("guide toward", toward)
+        return self._add(Guide(self._cursor, _hand(hand), path, velocity, toward, _v.speed("guide speed", speed),
+                               _v.hold_s("guide duration", duration)))
 
     def release(self, hand: str, duration: float = 0.8) -> "Script":
-        return self._add(Release(self._cursor, _hand(hand), _positive("release duration", duration)))
+        return self._add(Release(self._cursor, _hand(hand), _v.motion_s("release duration", duration)))
 
     def look_at(self, target) -> "Script":
-        return self._add(LookAt(self._cursor, _target(target), self._jitter(self.fixation_jitter_rad, 2)))
+        return self._add(LookAt(self._cursor, _target("look_at target", target), self._jitter(self.fixation_jitter_rad, 2)))
 
     def glance(self, target, duration: float = 0.4) -> "Script":
-        return self._add(Glance(self._cursor, _target(target), self._jitter(self.fixation_jitter_rad, 2),
-                                _positive("glance duration", duration)))
+        return self._add(Glance(self._cursor, _target("glance target", target), self._jitter(self.fixation_jitter_rad, 2),
+                                _v.motion_s("glance duration", duration)))
 
     def look_away(self, direction: str | float = "left") -> "Script":
         if isinstance(direction, str) and direction not in LOOK_AWAY_DIRECTIONS:
             raise ValueError(f"look_away direction must be one of {LOOK_AWAY_DIRECTIONS} or an angle, "
                              f"got {direction!r}")
         return self._add(LookAway(self._cursor, direction if isinstance(direction, str)
-                                  else _finite("look_away angle (rad)", direction)))
+                                  else _v.angle("look_away angle", direction)))
 
     def mark(self, label: str) -> "Script":
-        return self._add(Mark(self._cursor, str(label)))
+        label = _name("mark label", label)
+        for action in self._actions:
+            if isinstance(action, Mark) and action.label == label:
+                raise ValueError(f"mark {label!r} is already at t={action.t} s; each mark's letter names one "
+                                 f"moment (the events, the phases and the timeline take it)")
+        return self._add(Mark(self._cursor, label))
 
     # ------------------------------------------------------------------ reading
     @property
@@ -316,6 +338,12 @@ class Script:
             return self._end
         ends = [a.t + float(getattr(a, "duration", 0.0)) for a in self._actions]
         return max(ends, default=0.0)
+
+    def beyond_end(self) -> list[Action]:
+        """Actions and marks that start at or after ``end_at``: they would never happen."""
+        if self._end is None:
+            return []
+        return [a for a in self.actions if a.t >= self._end]
 
     def events(self) -> list[tuple[float, str]]:
         """The storyboard's marks: (time, label) in time order."""

@@ -14,6 +14,7 @@ import importlib
 import importlib.util
 import os
 import pkgutil
+import re
 import sys
 from pathlib import Path
 from dataclasses import dataclass
@@ -100,6 +101,13 @@ def check(scenario, stem: str, where: str, in_cell: bool = False) -> Scenario:
         raise InputError(f"{where}: script(seed) fails: {type(exc).__name__}: {exc}") from None
     if not isinstance(script, Script):
         raise InputError(f"{where}: script(seed) must return a demo.script.Script, got {type(script).__name__}")
+    late = script.beyond_end()
+    if late:
+        first = late[0]
+        action = re.sub(r"(?<!^)(?=[A-Z])", "_", type(first).__name__).lower()  # LookAway -> look_away
+        what = f"mark {first.label!r}" if action == "mark" else action
+        raise InputError(f"{where}: {what} at t={first.t:g} s starts at or after end_at({script.duration:g}) and would "
+                         f"never happen ({len(late)} such); move it earlier or end the scenario later")
     marks = {label for _, label in script.events()}
     missing = [m for m in getattr(scenario.metrics, "marks", ()) if m not in marks]
     if missing:

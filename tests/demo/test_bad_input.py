@@ -64,6 +64,22 @@ ODD = {
     "odd_push": ('.bump("torso", "right_wrist", push_m=-1)', "bump push_m must be > 0, got -1.0"),
     "odd_task_pois": ("", "task_pois ['nothing'] are not points"),
     "odd_variability": ("", "variability must be a finite number"),
+    # a value of the wrong kind or in the wrong unit: caught as the script is built, naming the action
+    "odd_velocity_name": ('.reach("right", "right_wrist").at(1.4).grasp("right").guide("right", velocity="workpiece")',
+                          "guide velocity (m/s) must be 3 finite numbers, got 'workpiece'"),
+    "odd_toward_list": ('.reach("right", "right_wrist").at(1.4).grasp("right").guide("right", toward=["workpiece"])',
+                        "guide toward must be a name or a 3D point"),
+    "odd_toward_number": ('.reach("right", "right_wrist").at(1.4).grasp("right").guide("right", toward=123)',
+                          "guide toward must be a name or a 3D point"),
+    "odd_grasp_link": ('.reach("right", "right_wrist").at(1.4).grasp("right", 5)', "grasp link must be a name"),
+    "odd_flat_path": ('.reach("right", "right_wrist").at(1.4).grasp("right").guide("right", path=(0.6, -0.4, 1.0))',
+                      "guide path must be a non-empty list of 3D points"),
+    "odd_degrees": ('.look_away(60)', "look_away angle is 60: angles are radians"),
+    "odd_centimetres": ('.walk_to((120, -30))', "walk_to x is 120, beyond 10: metres"),
+    "odd_milliseconds": ('.reach("right", "right_wrist", duration=1200)', "reach duration is 1200, beyond 30: seconds"),
+    "odd_mark_twice": ('.mark("C").at(1.0).mark("C")', "mark 'C' is already at t=0.3 s"),
+    "odd_after_end": ('.at(3.5).look_at("screen")', "look_at at t=3.5 s starts at or after end_at(3)"),
+    "odd_mark_after_end": ('.at(3.0).mark("E")', "mark 'E' at t=3 s starts at or after end_at(3)"),
 }
 ODD_SCRIPTS = {name: script for name, (script, _) in ODD.items()}
 ODD_BUILDS = {"odd_build": "giant"}
