@@ -41,11 +41,20 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM, taking the path Ctrl-C takes (exit code 143, not 130)."""
+
+
+_terminated = False
+
+
 def _stop_like_ctrl_c(signum, frame):
     # SIGTERM takes the path Ctrl-C takes: joblib then ends its worker processes (on SIGTERM's
     # default action they outlived the parent and went on simulating) and the sweep writes its
     # summary of what finished. `run` and `compare` install their own handler while they run.
-    raise KeyboardInterrupt
+    global _terminated
+    _terminated = True
+    raise _Terminated
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -58,9 +67,13 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return 2
     module = importlib.import_module(f"demo.commands.{args.command}")
+    global _terminated
+    _terminated = False
     previous = signal.signal(signal.SIGTERM, _stop_like_ctrl_c)
     try:
-        return int(module.run(args) or 0)
+        code = int(module.run(args) or 0)
+        # a sweep stopped by SIGTERM writes its summary and says 130, as for Ctrl-C
+        return 143 if _terminated and code == 130 else code
     except USER_ERRORS as exc:  # the user's mistakes: one clear line; anything else is a bug and keeps its traceback
         print(f"phri-demo {args.command}: error: {exc}", file=sys.stderr)
         return 2
@@ -69,7 +82,7 @@ def main(argv: list[str] | None = None) -> int:
         return stop.exit_code
     except KeyboardInterrupt:
         print(f"phri-demo {args.command}: stopped; what finished is kept (run it again to go on)", file=sys.stderr)
-        return 130
+        return 143 if _terminated else 130
     finally:
         signal.signal(signal.SIGTERM, previous)
 

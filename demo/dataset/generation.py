@@ -281,10 +281,10 @@ def record_all(specs: list[EpisodeSpec], config: GenerationConfig, jobs: int = 1
     done = {s.index: checkpoints.load(s.index) for s in specs} if checkpoints is not None else {}
     done = {i: r for i, r in done.items() if r is not None}
     todo = [s for s in specs if s.index not in done]
-    tasks = (delayed(_indexed)(spec, config.physics_hz, config.pipeline_hz) for spec in todo)
     if jobs == 1 or len(todo) <= 1:
-        results = (task[0](*task[1], **task[2]) for task in tasks)
+        results = (_indexed(spec, config.physics_hz, config.pipeline_hz) for spec in todo)
     else:
+        tasks = (delayed(_indexed_in_worker)(spec, config.physics_hz, config.pipeline_hz) for spec in todo)
         results = Parallel(n_jobs=min(jobs, len(todo)), return_as="generator_unordered")(tasks)
     with tqdm(total=len(specs), initial=len(done), unit="episode", desc="episodes", disable=not progress,
               file=sys.stderr) as bar:
@@ -298,6 +298,13 @@ def record_all(specs: list[EpisodeSpec], config: GenerationConfig, jobs: int = 1
 
 def _indexed(spec: EpisodeSpec, physics_hz: float, pipeline_hz: float) -> tuple[int, EpisodeRecording]:
     return spec.index, record_episode(spec, physics_hz, pipeline_hz)
+
+
+def _indexed_in_worker(spec: EpisodeSpec, physics_hz: float, pipeline_hz: float) -> tuple[int, EpisodeRecording]:
+    from demo.runs.pool import watch_parent
+
+    watch_parent()  # a dataset run whose process is killed leaves no worker behind
+    return _indexed(spec, physics_hz, pipeline_hz)
 
 
 def generate_dataset(config: GenerationConfig, out_csv: str | Path, jobs: int = 1,

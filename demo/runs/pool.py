@@ -3,7 +3,8 @@
 Fresh interpreters ("spawn": PyBullet and its renderers do not like being forked). On Ctrl-C or
 SIGTERM the parent stops its workers at once (they ignore SIGINT themselves, so a terminal's
 Ctrl-C does not print a traceback from each), keeps what finished and raises
-:class:`Interrupted`; a worker whose parent died (SIGKILL) ends itself within a second.
+:class:`Interrupted`; a worker whose parent died (SIGKILL) ends itself within a second, and so
+does a dataset's or a sweep's joblib worker (:func:`watch_parent`).
 """
 from __future__ import annotations
 
@@ -34,6 +35,28 @@ def _worker_start(parent_pid: int) -> None:
             time.sleep(0.5)
 
     threading.Thread(target=watch_parent, daemon=True).start()
+
+
+_watching_parent = False
+
+
+def watch_parent() -> None:
+    """In a worker process of another pool (joblib's loky, for datasets and sweeps): end this
+    process when its parent is gone, as :func:`worker_pool`'s workers do. Call it at the start of
+    each task; the first call starts the watch. Never in the main process: a shell that closes
+    would end the run."""
+    global _watching_parent
+    if _watching_parent:
+        return
+    _watching_parent = True
+    parent = os.getppid()
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os._exit(1)  # reparented: the parent is gone, and nobody will read what this worker makes
+
+    threading.Thread(target=watch, daemon=True, name="watch-parent").start()
 
 
 def worker_pool(n: int) -> ProcessPoolExecutor:

@@ -25,7 +25,14 @@ def run_local(tasks: list[PairTask], jobs: int) -> Iterator:
     from joblib import Parallel, delayed
 
     parallel = Parallel(n_jobs=min(jobs, len(tasks)), backend="loky", return_as="generator_unordered")
-    yield from parallel(delayed(run_pair_safe)(task) for task in tasks)
+    yield from parallel(delayed(_run_pair_in_worker)(task) for task in tasks)
+
+
+def _run_pair_in_worker(task: PairTask):
+    from demo.runs.pool import watch_parent
+
+    watch_parent()  # a sweep whose process is killed leaves no worker behind
+    return run_pair_safe(task)
 
 
 def run_ray(tasks: list[PairTask], jobs: int, address: str | None = None) -> Iterator:

@@ -70,7 +70,27 @@ def parse_fault_choice(text: str, seconds: float) -> FaultChoice:
                              "--seconds)")
         window = (float(fault.t0), float(fault.t1))
     _check_pad(fault, text)
-    return FaultChoice(spec, window)
+    return FaultChoice(canonical_spec(name, params or DEFAULT_PARAMS.get(name, ()), window), window)
+
+
+NUMBER_PARAMS = frozenset(("S", "RAD", "M", "N"))
+
+
+def canonical_spec(name: str, params, window: tuple[float, float] | None) -> str:
+    """One spelling per fault, the key of its rows and the seed of its random windows:
+    ``pad_delay:0.50`` is ``pad_delay:0.5``, ``camera_drop@1.0-3.0`` is ``camera_drop@1-3``."""
+    from demo.sensors.faults import FAULTS
+
+    kinds = FAULTS[name].params
+    texts = [number_text(float(p)) if kind in NUMBER_PARAMS else p.strip() for kind, p in zip(kinds, params)]
+    body = ":".join((name, *texts))
+    return body if window is None else f"{body}@{number_text(window[0])}-{number_text(window[1])}"
+
+
+def number_text(value: float) -> str:
+    """The shortest text that reads back as ``value``, without a trailing ``.0``."""
+    text = repr(float(value) + 0.0)
+    return text[:-2] if text.endswith(".0") else text
 
 
 def _check_pad(fault, text: str) -> None:

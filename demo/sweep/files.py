@@ -6,10 +6,15 @@ window), ``sweep.json`` (the settings every row of the folder shares), ``summary
 Rows are appended and flushed as each pair finishes, so an interrupted sweep keeps every
 finished pair; :func:`read_rows` gives what is done, keyed by (episode, seed, fault, case).
 A details record is written before its row, so every row has one (the last record of a key wins).
+A last line without its newline was cut by a crash: it is not a row, and the writer removes it
+before appending. When the sweep ends, :func:`write_in_order` writes both files again in key
+order, one line per key, so the folder's bytes do not depend on ``--jobs``, on the order pairs
+finished in, or on an interruption and resume.
 """
 from __future__ import annotations
 
 import csv
+import io
 import json
 import math
 import os
@@ -65,33 +70,59 @@ def read_rows(path: Path) -> dict[Key, dict]:
     if not path.is_file() or path.stat().st_size == 0:
         return {}
     rows: dict[Key, dict] = {}
-    with path.open(newline="", encoding="utf-8") as f:
-        reader = csv.reader(f)
-        header = next(reader, None)
-        if tuple(header or ()) != HEADER:
-            raise InputError(f"--out: {path} is not a sweep file of this version (its header differs); "
-                             "choose another --out")
-        for n, fields in enumerate(reader, start=2):
-            if len(fields) != len(HEADER):  # a line cut short by a crash: that pair runs again
-                continue
-            where = f"{path}, line {n}"
-            row = {name: parse_value(name, text, where) for name, text in zip(HEADER, fields)}
-            rows[row_key(row)] = row
+    reader = csv.reader(_complete_lines(path))
+    header = next(reader, None)
+    if tuple(header or ()) != HEADER:
+        raise InputError(f"--out: {path} is not a sweep file of this version (its header differs); "
+                         "choose another --out")
+    for n, fields in enumerate(reader, start=2):
+        if len(fields) != len(HEADER):  # a line cut short by a crash: that pair runs again
+            continue
+        where = f"{path}, line {n}"
+        row = {name: parse_value(name, text, where) for name, text in zip(HEADER, fields)}
+        rows[row_key(row)] = row
     return rows
+
+
+def _complete_lines(path: Path) -> io.StringIO:
+    """The file up to its last newline (a last line without one was cut by a crash)."""
+    text = path.read_text(encoding="utf-8")
+    return io.StringIO(text[: text.rfind("\n") + 1], newline="")
 
 
 def read_details(path: Path) -> dict[Key, dict]:
     if not path.is_file():
         return {}
     details: dict[Key, dict] = {}
-    with path.open(encoding="utf-8") as f:
-        for line in f:
-            try:
-                record = json.loads(line)
-            except json.JSONDecodeError:  # a line cut short by a crash
-                continue
-            details[row_key(record)] = record
+    for line in _complete_lines(path):
+        try:
+            record = json.loads(line)
+        except json.JSONDecodeError:  # a line cut short by a crash, then ended by an older version
+            continue
+        details[row_key(record)] = record
     return details
+
+
+def write_in_order(out: Path) -> None:
+    """Both files again, in key order, one line per key (the last written wins), each replaced at
+    once: what a finished sweep leaves, whatever order its pairs finished in."""
+    csv_path, details_path = out / CSV_NAME, out / DETAILS_NAME
+    if not csv_path.is_file():
+        return
+    rows, details = read_rows(csv_path), read_details(details_path)
+    keys = sorted(rows)
+    _replace(csv_path, lambda f: csv.writer(f).writerows([HEADER] + [format_row(rows[k]) for k in keys]))
+    _replace(details_path, lambda f: f.writelines(json.dumps(details[k], sort_keys=True, allow_nan=False) + "\n"
+                                                  for k in keys if k in details))
+
+
+def _replace(path: Path, write) -> None:
+    partial = path.with_name(path.name + ".partial")
+    with partial.open("w", newline="", encoding="utf-8") as f:
+        write(f)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(partial, path)
 
 
 class SweepWriter:
@@ -100,13 +131,13 @@ class SweepWriter:
     def __init__(self, out: Path):
         self.csv_path, self.details_path = out / CSV_NAME, out / DETAILS_NAME
         new = not self.csv_path.is_file() or self.csv_path.stat().st_size == 0
+        _drop_cut_line(self.csv_path)
+        _drop_cut_line(self.details_path)
         self._csv_file = self.csv_path.open("a", newline="", encoding="utf-8")
-        _end_cut_line(self.csv_path, self._csv_file)
         self._csv = csv.writer(self._csv_file)
         if new:
             self._csv.writerow(HEADER)
         self._details = self.details_path.open("a", encoding="utf-8")
-        _end_cut_line(self.details_path, self._details)
 
     def write(self, rows: Iterable[dict], details: Iterable[dict]) -> None:
         for record in details:
@@ -128,16 +159,14 @@ class SweepWriter:
         self.close()
 
 
-def _end_cut_line(path: Path, handle) -> None:
-    """A file cut in the middle of a line (a crash) gets its line ended, so the next starts clean."""
-    if path.stat().st_size == 0:
+def _drop_cut_line(path: Path) -> None:
+    """A file cut in the middle of a line (a crash) loses that line, so the next starts clean."""
+    if not path.is_file() or path.stat().st_size == 0:
         return
-    with path.open("rb") as f:
-        f.seek(-1, os.SEEK_END)
-        last = f.read(1)
-    if last not in (b"\n", b"\r"):
-        handle.write("\n")
-        handle.flush()
+    data = path.read_bytes()
+    if not data.endswith(b"\n"):
+        with path.open("r+b") as f:
+            f.truncate(data.rfind(b"\n") + 1)
 
 
 def check_settings(out: Path, settings: dict) -> None:

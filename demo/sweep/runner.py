@@ -12,7 +12,7 @@ from demo.safety import CASE_STEMS
 from demo.sweep.config import SweepConfig, check_out_dir
 from demo.sweep.episodes import SweepEpisode, draw_episode, fault_window
 from demo.sweep.files import (CSV_NAME, DETAILS_NAME, ERRORS_NAME, REPORT_NAME, SUMMARY_NAME, SweepWriter,
-                              check_settings, read_details, read_rows, write_settings)
+                              check_settings, read_details, read_rows, write_in_order, write_settings)
 from demo.sweep.worker import PairFailure, PairTask
 
 
@@ -104,6 +104,7 @@ def run_sweep(config: SweepConfig, out: Path, progress: bool = True) -> SweepOut
         except KeyboardInterrupt:
             interrupted = True
     wall = time.perf_counter() - start
+    write_in_order(out)
     throughput = figures.pairs / wall * 60.0 if figures.pairs else None
     run = {"pairs_run": figures.pairs, "pairs_already_done": skipped, "crashed_pairs": len(crashed),
            "wall_s": round(wall, 3), "backend": config.backend, "jobs": config.jobs, "interrupted": interrupted}

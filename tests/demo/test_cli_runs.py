@@ -187,7 +187,7 @@ def test_sigterm_stops_the_joblib_workers_of_dataset_and_sweep(tmp_path, command
     assert len(workers) >= 2, f"{command[0]} started no workers"
     proc.send_signal(signal.SIGTERM)
     said, err = proc.communicate(timeout=30)
-    assert proc.returncode == 130 and "Traceback" not in err, err[-2000:]
+    assert proc.returncode == 143 and "Traceback" not in err, err[-2000:]  # 128 + SIGTERM, as compare
     assert "stopped" in err or "interrupted" in said  # the sweep writes its summary and says so
     deadline = time.monotonic() + 10
     while time.monotonic() < deadline and [w for w in workers if _alive(w)]:
@@ -195,19 +195,30 @@ def test_sigterm_stops_the_joblib_workers_of_dataset_and_sweep(tmp_path, command
     assert not [w for w in workers if _alive(w)]
 
 
-def test_workers_end_themselves_when_compare_is_killed(tmp_path):
+@pytest.mark.parametrize("command", [
+    ["compare", "--no-video", "--out", "{out}/run", "--scenarios", "body_collision"],
+    # joblib's loky workers outlived a killed dataset run for minutes, one blocked writing to it
+    ["dataset", "--episodes", "6", "--seconds", "20", "--jobs", "2", "--out", "{out}/data.csv"],
+    ["sweep", "--episodes", "6", "--faults", "none", "--jobs", "2", "--out", "{out}/sweep"],
+])
+def test_workers_end_themselves_when_the_command_is_killed(tmp_path, command):
     out = tmp_path / "out"
-    proc = subprocess.Popen([sys.executable, "-m", "demo.cli", "compare", "--no-video", "--out", str(out),
-                             "--scenarios", "body_collision"], cwd=REPO, stdout=subprocess.DEVNULL,
+    out.mkdir()
+    argv = [a.replace("{out}", str(out)) for a in command]
+    proc = subprocess.Popen([sys.executable, "-m", "demo.cli", *argv], cwd=REPO, stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL)
     deadline = time.monotonic() + 60
     workers: list[int] = []
     while time.monotonic() < deadline and len(workers) < 2:
         workers = _children(proc.pid)
         time.sleep(0.2)
+    time.sleep(3.0)  # the workers are simulating
+    workers = _children(proc.pid) or workers
     proc.kill()
     proc.wait()
-    time.sleep(3.0)
+    deadline = time.monotonic() + 5.0
+    while time.monotonic() < deadline and [w for w in workers if _alive(w)]:
+        time.sleep(0.2)
     assert workers and not [w for w in workers if _alive(w)]
 
 

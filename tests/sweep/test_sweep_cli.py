@@ -33,6 +33,15 @@ def body(path: Path, fault: str | None = None) -> set[str]:
     return {line for line in rows if fault is None or line.split(",")[2] == fault}
 
 
+def untimed_text(text: str) -> list[dict]:
+    """The details records in file order, without the pair's measured CPU and wall time."""
+    return [{k: v for k, v in json.loads(line).items() if k not in ("cpu_s", "wall_s")} for line in text.splitlines()]
+
+
+def untimed(path: Path) -> list[dict]:
+    return untimed_text(path.read_text())
+
+
 @pytest.fixture(scope="module")
 def two_jobs(tmp_path_factory):
     out = tmp_path_factory.mktemp("sweep") / "two"
@@ -98,15 +107,40 @@ def test_resumes_runs_nothing_again_and_reruns_deleted_or_cut_rows(two_jobs, cap
     deleted = next(line for line in before[1:] if line.split(",")[2:4] == ["camera_freeze", "case2"])
     kept = [line for line in before if line != deleted]
     csv_path.write_text("\n".join(kept[:-1]) + "\n" + kept[-1][:20])
+    details_path = two_jobs / "sweep_details.jsonl"
+    details_before = details_path.read_bytes()
+    details_path.write_bytes(details_before + details_before[:-7])  # each record again, the last one cut
     assert main(ARGS + ["--faults", "none,camera_freeze", "--jobs", "1", "--out", str(two_jobs)]) == 0
-    after = lines(csv_path)
-    assert set(after[1:]) - {kept[-1][:20]} == set(before[1:])
-    assert len([line for line in after[1:] if line.count(",") == len(HEADER) - 1]) == len(before) - 1
+    # the two rows re-run, the fragment gone, every line once and in order: the bytes of before
+    assert lines(csv_path) == before
+    assert untimed(details_path) == untimed_text(details_before.decode())
 
 
-def test_same_rows_with_one_job(two_jobs, tmp_path):
-    assert main(ARGS + ["--faults", "none", "--jobs", "1", "--out", str(tmp_path)]) == 0
-    assert body(tmp_path / "sweep.csv") == body(two_jobs / "sweep.csv", "none")
+def test_a_line_cut_inside_its_last_field_is_no_row(two_jobs):
+    from demo.sweep.files import read_rows
+
+    text = (two_jobs / "sweep.csv").read_text()
+    cut = two_jobs.parent / "cut"
+    cut.mkdir(exist_ok=True)
+    (cut / "sweep.csv").write_text(text[:-2])  # "...,0\r\n" -> "...,": the right number of fields
+    assert len(read_rows(cut / "sweep.csv")) == len(read_rows(two_jobs / "sweep.csv")) - 1
+
+
+def test_same_bytes_with_one_job(two_jobs, tmp_path):
+    # rows are appended as pairs finish (two workers: in any order), and written in key order at the end
+    assert main(ARGS + ["--faults", "none,camera_freeze", "--jobs", "1", "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "sweep.csv").read_bytes() == (two_jobs / "sweep.csv").read_bytes()
+    assert untimed(tmp_path / "sweep_details.jsonl") == untimed(two_jobs / "sweep_details.jsonl")
+
+
+def test_one_spelling_per_fault():
+    from demo.sweep.config import parse_fault_list
+
+    specs = [c.spec for c in parse_fault_list("pad_delay,camera_drop@1.0-3.0,spurious_skeletons:03", 20.0)]
+    assert specs == ["pad_delay:0.5", "camera_drop@1-3", "spurious_skeletons:3"]
+    assert [c.spec for c in parse_fault_list("pad_delay:0.50,camera_drop@1-3", 20.0)] == specs[:2]
+    with pytest.raises(Exception, match="more than once"):
+        parse_fault_list("pad_delay,pad_delay:0.50", 20.0)
 
 
 def test_ray_backend_gives_the_local_rows(two_jobs, tmp_path):
