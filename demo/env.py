@@ -93,7 +93,7 @@ class CellEnv:
         self.video = factory(self) if callable(factory) else factory
         self.case = cfg.case
         self.pipeline_every = max(1, int(round(cfg.physics_hz / cfg.pipeline_hz)))
-        self.video_every = self.video.every_steps(cfg.physics_hz) if self.video is not None else None
+        self._video_k = 0  # the next video frame: k / fps seconds in, at the physics step nearest it
         self.n_steps = int(math.ceil(self.script.duration * cfg.physics_hz))
         self.errors: list[tuple[float, str]] = []  # (t, what went wrong), one per failed frame
         self.watchdog_trips = 0
@@ -214,6 +214,9 @@ class CellEnv:
             world.controller.set_mode("stiff")
             self.watchdog_trips += 1
 
+    def _video_step(self, k: int) -> int:
+        return _nearest_step(k / self.video.config.fps, self.config.physics_hz)
+
     def _watchdog_due(self, t: float, valid_now: bool) -> bool:
         """With the safety stop on: no valid estimate (this frame's included) for longer than
         the budget."""
@@ -221,12 +224,15 @@ class CellEnv:
 
     def _advance(self) -> bool:
         """Physics (and video frames) up to the next pipeline frame; True when the case is over."""
-        step, every, video_every = self._step_index, self.pipeline_every, self.video_every
+        step, every = self._step_index, self.pipeline_every
         while True:
-            if video_every is not None and step % video_every == 0:
-                self.video.capture()
+            if self.video is not None:
+                while self._video_step(self._video_k) <= step:  # frames k / fps apart: a 30 fps video is 30 fps
+                    if self._video_step(self._video_k) == step:
+                        self.video.capture()
+                    self._video_k += 1
             next_stop = min(_next_multiple(step, every),
-                            _next_multiple(step, video_every) if video_every else self.n_steps + 1)
+                            self._video_step(self._video_k) if self.video is not None else self.n_steps + 1)
             if next_stop > self.n_steps:
                 self._step_index = step
                 return True
@@ -265,6 +271,10 @@ class CellEnv:
 class _NeverIntentional:
     def predict_one(self, x) -> int:
         return 0
+
+
+def _nearest_step(t_s: float, physics_hz: float) -> int:
+    return int(round(t_s * physics_hz))
 
 
 def _next_multiple(step: int, every: int) -> int:

@@ -74,9 +74,6 @@ class CaseVideo:
         self._write = write
         self._seen, self._intentional, self._inset = None, None, None
 
-    def every_steps(self, physics_hz: float) -> int:
-        return max(1, int(round(physics_hz / self.config.fps)))
-
     def pipeline_frame(self, seen, intentional: bool, faults: str = "") -> None:
         """What the inset shows until the next pipeline frame."""
         self._seen, self._intentional, self._faults, self._inset = seen, intentional, faults, None

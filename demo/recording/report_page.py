@@ -35,25 +35,27 @@ MEANINGS = {
     "intentional_frames_smoothed": "frames the smoothed output called intentional (a bump should give none)",
     "ee_deviation_m": "largest distance of the tool tip from where it started",
     "frame_accuracy": "share of frames whose smoothed decision matches the script's ground truth",
+    "phase_accuracy": "frame_accuracy within each phase of the storyboard: from a mark to the next",
     "n_frames": "pipeline frames recorded",
     "invalid_frames": "frames perception could not use (each counts as unintentional)",
     "invalid_fraction": "share of the frames perception could not use",
     "errors": "exceptions caught in the per-frame path (each made its frame stiff)",
     "watchdog_trips": "times the watchdog stiffened the arm for want of a valid estimate",
-    "faults": "sensor faults injected into the run",
+    "faults": "sensor faults that acted in this scenario (one whose window starts after its end is left out)",
     "reach_misses": "reaches and grasps that ended more than 5 mm from their pad (action, hand, link, by how much)",
     "numbers_valid": "no: a reach missed its pad, so the numbers above are not those of the script's interaction",
     "metrics_error": "why the scenario's own numbers are missing (its metrics function failed)",
     "wall_s": "wall-clock time the case took",
     "sim_s": "simulated time of the case",
 }
-PERCENT_KEYS = ("frame_accuracy", "invalid_fraction")
+PERCENT_KEYS = ("frame_accuracy", "invalid_fraction", "phase_accuracy")
 
 CSS = """
 body { font: 15px/1.45 system-ui, sans-serif; margin: 0 auto; max-width: 1320px; padding: 1em 1.5em;
        color: #1d1d1f; background: #fafafa; }
 h1 { font-size: 1.5em; margin: 0.3em 0; } h2 { font-size: 1.2em; margin: 1.4em 0 0.4em; }
 nav, .note { color: #555; font-size: 0.92em; }
+.warning { background: #fff3cd; border-left: 4px solid #d39e00; padding: 0.5em 0.8em; }
 a { color: #0b62b5; }
 video, img { max-width: 100%; height: auto; background: #fff; border: 1px solid #ddd; }
 video.wide { width: 100%; }
@@ -91,13 +93,15 @@ document.querySelectorAll("video").forEach(function (video) {
 
 
 def write_report_page(out_dir: str | Path, summary: Mapping[str, Mapping[str, Mapping[str, Any]]],
-                      scenarios: Iterable) -> Path:
+                      scenarios: Iterable, paired: bool | None = None, stopped: str | None = None) -> Path:
     """Write the report pages of a run folder; returns ``out_dir/index.html``.
 
     ``summary``: what ``summary.json`` holds, ``{scenario: {"case1": {...}, "case2": {...}}}``.
     ``scenarios``: :class:`demo.scenarios.Scenario` objects, ``(name, title)`` pairs, or names
     (their titles are then looked up in ``demo.scenarios``). A scenario without a folder in
-    ``out_dir`` gets no page; the index says so.
+    ``out_dir`` gets no page; the index says so. ``paired``: the run meant both cases of each
+    scenario (``compare``; None: as the summary shows). ``stopped``: the signal that stopped the
+    run, whose unfinished cases' files are partial: the pages say so and do not show them.
     """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -106,12 +110,13 @@ def write_report_page(out_dir: str | Path, summary: Mapping[str, Mapping[str, Ma
     for name, title in (_name_and_title(s) for s in scenarios):
         folder = out_dir / name
         if folder.is_dir():
-            page = _scenario_page(folder, title, summary.get(name, {}))
+            page = _scenario_page(folder, title, summary.get(name, {}), stopped)
             (folder / "index.html").write_text(page, encoding="utf-8")
         entries.append((name, title, folder.is_dir()))
-    paired = all(len(summary.get(name, {})) >= 2 for name, _, there in entries if there)
+    if paired is None:
+        paired = all(len(summary.get(name, {})) >= 2 for name, _, there in entries if there)
     index = out_dir / "index.html"
-    index.write_text(_index_page(out_dir, entries, paired), encoding="utf-8")
+    index.write_text(_index_page(out_dir, entries, paired, stopped), encoding="utf-8")
     return index
 
 
@@ -129,7 +134,7 @@ def _name_and_title(scenario) -> tuple[str, str]:
 # ---------------------------------------------------------------------------------------------
 # Pages
 
-def _index_page(out_dir: Path, entries: list[tuple[str, str, bool]], paired: bool) -> str:
+def _index_page(out_dir: Path, entries: list[tuple[str, str, bool]], paired: bool, stopped: str | None) -> str:
     items = []
     for name, title, has_page in entries:
         if not has_page:
@@ -147,28 +152,39 @@ def _index_page(out_dir: Path, entries: list[tuple[str, str, bool]], paired: boo
     intro = (f"<p>Each scenario runs twice on the identical human script and seeds: {cases}.</p>" if paired else
              f"<p>This run holds one case per scenario (<code>phri-demo run</code>; <code>phri-demo compare</code> "
              f"runs both on the same script and seeds). The cases: {cases}.</p>")
-    body = [
-        "<h1>Safe physical human-robot interaction: the demonstrations</h1>",
-        intro,
-        f"<ul class='scenarios'>{''.join(items)}</ul>",
-    ]
+    body = ["<h1>Safe physical human-robot interaction: the demonstrations</h1>", intro]
+    if stopped:
+        body.append(f"<p class='warning'><strong>This run was stopped ({_e(stopped)}) before it finished.</strong> "
+                    "A scenario whose cases did not all finish says so on its page; the same command with "
+                    "<code>--overwrite</code> runs it again.</p>")
+    body.append(f"<ul class='scenarios'>{''.join(items)}</ul>")
     if (out_dir / "summary.json").is_file():
         body.append("<p class='note'>All numbers: <a href='summary.json'>summary.json</a>.</p>")
     return _page("pHRI demonstrations", "\n".join(body))
 
 
-def _scenario_page(folder: Path, title: str, cases: Mapping[str, Mapping[str, Any]]) -> str:
-    def exists(name: str) -> bool:
-        return (folder / name).is_file()
-
+def _scenario_page(folder: Path, title: str, cases: Mapping[str, Mapping[str, Any]], stopped: str | None) -> str:
     shown = [case for case in CASES if case.file_stem in cases]
     paired = len(shown) >= 2
+    unfinished = stopped is not None and not paired
+    partial = {f"{c.file_stem}{suffix}" for c in CASES if c not in shown for suffix in ("_frames.csv", ".mp4")}
+
+    def exists(name: str) -> bool:  # an unfinished case's files are partial: not shown
+        return (folder / name).is_file() and not (unfinished and name in partial)
+
     # the index is written after the scenario pages, so this link always resolves
-    body = ["<nav><a href='../index.html'>all scenarios</a></nav>", f"<h1>{_e(title)}</h1>",
-            "<p class='note'>Case 1: safety stop on. Case 2: safety stop off. Same person, same script, "
-            "same seeds.</p>" if paired else
-            f"<p class='note'>One case: {_e(' '.join(c.label for c in shown) or 'none recorded')} "
-            "(<code>phri-demo compare</code> runs both on the same script and seeds).</p>"]
+    body = ["<nav><a href='../index.html'>all scenarios</a></nav>", f"<h1>{_e(title)}</h1>"]
+    if unfinished:
+        done = " and ".join(c.label for c in shown)
+        body.append(f"<p class='warning'><strong>Not finished:</strong> the run was stopped ({_e(stopped)}) "
+                    f"{'after ' + _e(done) + ' finished' if done else 'before any case of this scenario finished'}; "
+                    "the files of a case that did not finish are partial and not shown here.</p>")
+    elif paired:
+        body.append("<p class='note'>Case 1: safety stop on. Case 2: safety stop off. Same person, same script, "
+                    "same seeds.</p>")
+    else:
+        body.append(f"<p class='note'>One case: {_e(' '.join(c.label for c in shown) or 'none recorded')} "
+                    "(<code>phri-demo compare</code> runs both on the same script and seeds).</p>")
 
     gif = "side_by_side.gif" if exists("side_by_side.gif") else None
     case_videos = [(case, f"{case.file_stem}.mp4") for case in CASES if exists(f"{case.file_stem}.mp4")]
@@ -228,6 +244,8 @@ def format_value(key: str, value: Any) -> str:
         return "yes" if value else "no"
     if isinstance(value, (list, tuple)):
         return ", ".join(str(v) for v in value) or "none"
+    if isinstance(value, Mapping):  # per phase, per region: each value as the key's own
+        return ", ".join(f"{k} {format_value(key, v)}" for k, v in value.items()) or "none"
     if isinstance(value, float) and not math.isfinite(value):
         return "none"
     if isinstance(value, (int, float)):

@@ -92,9 +92,13 @@ def fail_safe_counts(result: CaseResult, faults) -> dict:
     """What went wrong in a case and how the fail-safe took it: the faults asked for, the frames
     that could not be used, the exceptions caught, the watchdog's interventions, the reaches
     that did not reach (then the scenario's numbers are not to be trusted)."""
+    from demo.sensors.faults import parse_fault
+
     invalid = sum(not r.valid for r in result.records)
     misses = [m.to_dict() for m in getattr(result, "reach_misses", ())]
-    return {"faults": list(faults), "invalid_frames": invalid,
+    # a compare's fault window may start after a shorter scenario's end: it did not act there
+    acting = [f for f in faults if parse_fault(f).t0 < result.sim_s]
+    return {"faults": acting, "invalid_frames": invalid,
             "invalid_fraction": invalid / len(result.records) if result.records else None,
             "errors": result.errors, "watchdog_trips": result.watchdog_trips,
             "reach_misses": misses, "numbers_valid": not misses}

@@ -15,6 +15,7 @@ from pathlib import Path
 
 from demo.recording.report_page import write_report_page
 from demo.runs.cases import CaseJob, run_one_case, run_one_case_in_worker
+from demo.runs.outputs import mark_stopped
 from demo.runs.pool import Interrupted, interruptible, stop_now, worker_pool
 from demo.safety import CASE_STEMS, CASES
 
@@ -88,12 +89,13 @@ def compare(out_dir: Path, scenario_specs=SCENARIOS, seed: int = 0, train_data: 
                     write_comparison(out_dir, spec, next(r[3] for r in outcome if r[0] == names[spec]))
             else:
                 _run_in_parallel(case_jobs, out_dir, jobs, outcome)
-    except Interrupted:
+    except Interrupted as stop:
         summary = _write_summaries(out_dir, scenario_specs, names, outcome, finished_only=True)
-        write_report_page(out_dir, summary, loaded.values())
+        write_report_page(out_dir, summary, loaded.values(), paired=True, stopped=stop.signal_name)
+        mark_stopped(out_dir, stop.signal_name)
         raise
     summary = _write_summaries(out_dir, scenario_specs, names, outcome)
-    write_report_page(out_dir, summary, loaded.values())
+    write_report_page(out_dir, summary, loaded.values(), paired=True)
     wall = time.perf_counter() - start
     sim = sum(float(c.get("sim_s") or 0.0) for s in summary.values() for c in s.values())
     print(f"{sim:.1f} simulated seconds in {wall:.1f} s wall ({sim / wall:.2f}x real time) -> {out_dir}")

@@ -58,15 +58,15 @@ def prepare_output_folder(out_dir: Path, overwrite: bool) -> Path:
     if sweep:
         raise InputError(f"--out {out_dir}: holds a sweep's outputs ({', '.join(sweep)}); choose another folder")
     found = previous_outputs(out_dir)
+    top = [p for p in found if p.is_file()]
+    if top and recorded_scenarios(out_dir) is None:  # refused with or without --overwrite: say so first
+        names = ", ".join(p.name for p in top)
+        raise InputError(f"--out {out_dir}: {names} there were not written by a `phri-demo run` or `compare` "
+                         "(no run.json of theirs), so --overwrite would leave them; choose another folder")
     if found and not overwrite:
         names = ", ".join(p.name for p in found[:4]) + (" ..." if len(found) > 4 else "")
         raise InputError(f"--out {out_dir}: holds another run's outputs ({names}); "
                          "choose another folder or add --overwrite to clear them first")
-    top = [p for p in found if p.is_file()]
-    if top and recorded_scenarios(out_dir) is None:
-        names = ", ".join(p.name for p in top)
-        raise InputError(f"--out {out_dir}: {names} there were not written by a `phri-demo run` or `compare` "
-                         "(no run.json of theirs), so --overwrite leaves them; choose another folder")
     for path in found:
         if path.is_dir():
             for pattern in CASE_FILE_PATTERNS:
@@ -102,3 +102,12 @@ def write_run_json(out_dir: Path, **fields) -> Path:
     return path
 
 
+def mark_stopped(out_dir: Path, signal_name: str) -> None:
+    """``run.json`` says the run was stopped before it finished (by which signal)."""
+    path = Path(out_dir) / "run.json"
+    try:
+        doc = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return
+    doc["stopped"] = signal_name
+    path.write_text(json.dumps(doc, indent=2, default=str) + "\n")

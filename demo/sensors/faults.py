@@ -273,7 +273,22 @@ def _positive(option: str, text: str) -> float:
 def _count(option: str, text: str) -> int:
     if not re.fullmatch(r"[0-9]+", text) or int(text) < 1:  # ASCII digits: str.isdigit takes '²'
         raise InputError(f"fault {option}: {text!r} must be a whole number >= 1")
-    return int(text)
+    return _at_most(option, int(text), 50, "skeletons a frame")
+
+
+def _at_most(option: str, value, high: float, unit: str):
+    """Beyond ``high`` a value is in another unit (degrees, centimetres), not a big one."""
+    if abs(value) > high:
+        raise InputError(f"fault {option}: {value:g} is beyond {high:g} ({unit})")
+    return value
+
+
+def _angle(option: str, text: str) -> float:
+    value = _float(option, text)
+    if abs(value) > math.pi:
+        raise InputError(f"fault {option}: {value:g} is beyond pi: radians ({value:g} degrees would be "
+                         f"{math.radians(value):.3f})")
+    return value
 
 
 def _side(text: str) -> str:
@@ -295,15 +310,17 @@ FAULTS: dict[str, FaultType] = {
     "camera_freeze": FaultType("the last frame delivered again, with a fresh time stamp", (),
                                lambda **w: CameraFreeze(**w)),
     "camera_delay": FaultType("frames arrive S seconds late", ("S",),
-                              lambda d, **w: CameraDelay(delay_s=_positive("camera_delay:S", d), **w)),
+                              lambda d, **w: CameraDelay(delay_s=_at_most("camera_delay:S", _positive("camera_delay:S", d), 60, "seconds"), **w)),
     "gaze_loss": FaultType("no gaze estimate", (), lambda **w: GazeLoss(**w)),
     "gaze_bias": FaultType("gaze direction rotated by RAD in the image", ("RAD",),
-                           lambda a, **w: GazeBias(angle_rad=_float("gaze_bias:RAD", a), **w)),
+                           lambda a, **w: GazeBias(angle_rad=_angle("gaze_bias:RAD", a), **w)),
     "keypoint_jump": FaultType("a keypoint (BODY_25 name, e.g. right_wrist) lifted M metres onto what is in front",
                                ("PART", "M"), lambda part, m, **w: KeypointJump(
-                                   part=_keypoint("keypoint_jump:PART", part), lift_m=_float("keypoint_jump:M", m), **w)),
+                                   part=_keypoint("keypoint_jump:PART", part),
+                                   lift_m=_at_most("keypoint_jump:M", _float("keypoint_jump:M", m), 3, "metres"), **w)),
     "keypoint_jitter": FaultType("Gaussian noise of M metres on every keypoint", ("M",),
-                                 lambda m, **w: KeypointJitter(sigma_m=_positive("keypoint_jitter:M", m), **w)),
+                                 lambda m, **w: KeypointJitter(
+                                     sigma_m=_at_most("keypoint_jitter:M", _positive("keypoint_jitter:M", m), 1, "metres"), **w)),
     "spurious_skeletons": FaultType("N small false skeletons per frame", ("N",),
                                     lambda n, **w: SpuriousSkeletons(count=_count("spurious_skeletons:N", n), **w)),
     "bystander": FaultType("a second full-size person near the robot, not interacting (taken for the user)", (),
@@ -315,7 +332,7 @@ FAULTS: dict[str, FaultType] = {
     "arm_bus_dead": FaultType("all pads of one arm (left or right) stop refreshing", ("SIDE",),
                               lambda side, **w: ArmBusDead(side=_side(side), **w)),
     "pad_delay": FaultType("pad readings arrive S seconds late", ("S",),
-                           lambda d, **w: PadDelay(delay_s=_positive("pad_delay:S", d), **w)),
+                           lambda d, **w: PadDelay(delay_s=_at_most("pad_delay:S", _positive("pad_delay:S", d), 60, "seconds"), **w)),
 }
 
 

@@ -146,6 +146,15 @@ CASES = [
     (["run", "body_collision", "--safety", "on", "--out", "{dir}/o", "--fault", "pad_delay:0.5@20-30"],
      "the window starts at or after the end of the scenario (10 s)"),
     (["compare", "--out", "{dir}/o", "--fault", "camera_drop@25-30"], "the end of the scenario (20 s)"),
+    # a fault's value in the wrong unit
+    (["run", "body_collision", "--safety", "on", "--out", "{dir}/o", "--fault", "gaze_bias:30"],
+     "30 is beyond pi: radians"),
+    (["run", "body_collision", "--safety", "on", "--out", "{dir}/o", "--fault", "camera_delay:500"],
+     "500 is beyond 60 (seconds)"),
+    (["run", "body_collision", "--safety", "on", "--out", "{dir}/o", "--fault", "pad_delay:12"],
+     "a delay of 12 s is as long as the scenario (10 s) or longer"),
+    (["run", "body_collision", "--safety", "on", "--out", "{dir}/o", "--fault", "keypoint_jitter:5"],
+     "5 is beyond 1 (metres)"),
     (["gui", "--train-data", "{dir}/missing.csv"], "--train-data {dir}/missing.csv: file not found"),  # not "no display"
     (["gui", "--train-data", "{dir}/one_class.csv"], "needs both labels"),
 ]

@@ -89,6 +89,20 @@ def test_overwrite_clears_only_what_a_run_wrote_and_checks_the_training_data_fir
     assert all((site / name).read_text() == "mine" for name in ("summary.json", "index.html", "frames.csv"))
 
 
+def test_a_folder_of_someone_elses_pages_is_refused_without_suggesting_overwrite(tmp_path, capsys):
+    # the first answer said "add --overwrite", which was then refused too
+    path = scenario_file(tmp_path / "s")
+    out = tmp_path / "site"
+    out.mkdir()
+    (out / "index.html").write_text("<html>")
+    args = ["run", str(path), "--safety", "on", "--no-video", "--out", str(out)]
+    for extra in ([], ["--overwrite"]):
+        assert cli.main(args + extra) == 2
+        err = capsys.readouterr().err
+        assert "were not written by a `phri-demo run`" in err and "add --overwrite" not in err
+    assert (out / "index.html").read_text() == "<html>"
+
+
 def test_a_sweep_and_a_run_do_not_share_a_folder(tmp_path, capsys):
     path = scenario_file(tmp_path / "s")
     run_out, sweep_out = tmp_path / "run", tmp_path / "sweep"
@@ -164,6 +178,11 @@ def test_compare_stops_its_workers_on_a_signal_and_exits_with_one_line(tmp_path,
     assert "Traceback" not in err and f"stopped by {signal.Signals(sig).name}" in err
     time.sleep(max(0.0, 2.0 - (time.monotonic() - start)))
     assert not [w for w in workers if _alive(w)]  # no orphan keeps writing into --out
+    # what is left says it is unfinished (the index called it "one case per scenario (phri-demo run)")
+    assert json.loads((out / "run.json").read_text())["stopped"] == signal.Signals(sig).name
+    index = (out / "index.html").read_text()
+    assert "This run was stopped" in index and "one case per scenario" not in index
+    assert "Not finished" in (out / "body_collision" / "index.html").read_text()
 
 
 @pytest.mark.parametrize("command", [

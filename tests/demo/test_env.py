@@ -129,3 +129,31 @@ def test_only_case2_may_run_without_the_camera():
     with CellEnv(SHORT, config(case=Case.SAFETY_OFF, camera=False)) as env:
         with pytest.raises(ValueError, match="needs it"):
             env.set_case(Case.SAFETY_ON)
+
+
+def test_video_frames_are_one_over_fps_apart_whatever_the_physics_rate():
+    # at 1000 Hz a frame every round(1000 / 30) = 33 steps made 607 frames of a 20 s case, played
+    # back at 30 fps: 1 % slow, the overlay's clock drifting from the player's
+    class Frames:
+        def __init__(self, env_box):
+            self.config, self.times, self.env_box = type("C", (), {"fps": 30.0})(), [], env_box
+
+        def capture(self):
+            self.times.append(self.env_box[0].world.t)
+
+        def pipeline_frame(self, *args, **kwargs):
+            pass
+
+        def close(self):
+            pass
+
+    for physics_hz in (1000.0, 250.0):
+        box = []
+        video = Frames(box)
+        env = CellEnv(SHORT, CaseConfig(video=None, progress=False, physics_hz=physics_hz), video=lambda _: video)
+        box.append(env)
+        with env:
+            run(env)
+        times = np.array(video.times)
+        assert len(times) in (90, 91)  # 3 s at 30 fps (the last one at the end, when it falls on a step)
+        assert np.abs(times - np.arange(len(times)) / 30.0).max() <= 0.5 / physics_hz + 1e-9

@@ -207,3 +207,14 @@ def test_the_env_says_what_is_wrong_with_a_call():
     env.reset()  # builds the case again
     env.step()
     env.close()
+
+
+def test_a_fault_window_after_a_scenarios_end_is_not_listed_as_acting_there():
+    # compare runs every scenario under the same --fault: after a 5 s scenario's end, it never acted
+    from types import SimpleNamespace
+
+    from demo.runs.cases import fail_safe_counts
+
+    result = SimpleNamespace(records=[], sim_s=5.0, errors=0, watchdog_trips=0, reach_misses=())
+    counts = fail_safe_counts(result, ["camera_freeze@6-7", "gaze_loss@4-9", "camera_drop"])
+    assert counts["faults"] == ["gaze_loss@4-9", "camera_drop"]

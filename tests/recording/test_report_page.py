@@ -266,3 +266,25 @@ def test_in_chromium_an_undecodable_video_gives_way_to_its_gif_and_errors_are_se
     (tmp_path / "faulty.html").write_text("<img src='missing.png'><script>console.error('seen')</script>")
     _, errors, _ = open_in_browser(browser, tmp_path / "faulty.html", tmp_path / "profile2")
     assert any("seen" in e for e in errors) and any("missing.png" in e or "ERR_FILE_NOT_FOUND" in e for e in errors)
+
+
+def test_a_stopped_compare_says_what_did_not_finish_and_hides_its_partial_files(tmp_path):
+    done = {"case1": {"frame_accuracy": 0.9}, "case2": {"frame_accuracy": 0.5}}
+    for name in ("a", "b"):
+        (tmp_path / name).mkdir()
+    for stem in ("case1", "case2"):
+        (tmp_path / "b" / f"{stem}_frames.csv").write_text("t\n0\n")  # case2's is partial
+    write_report_page(tmp_path, {"a": done, "b": {"case1": done["case1"]}}, [("a", "A"), ("b", "B")],
+                      paired=True, stopped="SIGINT")
+    index = (tmp_path / "index.html").read_text()
+    assert "This run was stopped (SIGINT)" in index and "one case per scenario" not in index
+    page_b = (tmp_path / "b" / "index.html").read_text()
+    assert "Not finished" in page_b and "after Case 1" in page_b
+    assert "case1_frames.csv" in links_of(tmp_path / "b" / "index.html").links
+    assert "case2_frames.csv" not in page_b  # partial: not offered as data
+    assert "Not finished" not in (tmp_path / "a" / "index.html").read_text()
+
+
+def test_per_phase_numbers_read_as_numbers_with_a_meaning():
+    assert format_value("phase_accuracy", {"A": 1.0, "B": 0.8333333333333334, "C": None}) == "A 100.0 %, B 83.3 %, C none"
+    assert MEANINGS["phase_accuracy"]
