@@ -12,6 +12,7 @@ the arm's reach (``Coupling.step_in``, the hands' requests), and back once no ha
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,7 +21,7 @@ import pybullet as p
 from demo.human.avatar_ik import rotation_matrix
 from demo.human.body_parts import BodyPart, arm_posture, body_part
 from demo.human.config import HumanConfig
-from demo.human.coupling import Coupling
+from demo.human.coupling import Coupling, ReachMiss
 from demo.human.profiles import min_jerk, trapezoid, wrap_angle
 from demo.script import Action, Bump, Script, StandAt, WalkTo
 
@@ -34,6 +35,7 @@ class BumpProgress:
     push: np.ndarray | None = None          # planned horizontal pelvis displacement (m); None: not yet
     leaned_m: float = 0.0                   # how far along ``push`` the pelvis has gone
     backing_from_xy: np.ndarray | None = None  # where the step back began
+    peak_force_n: float = 0.0               # the largest contact force while pressing
 
 
 @dataclass
@@ -159,9 +161,12 @@ class BodyDriver:
             progress.push = self._bump_vector(bump, progress.part)
         if elapsed < bump.pressing_s:
             self.xy = self._lean_in(bump, dt)
+            progress.peak_force_n = max(progress.peak_force_n, float(np.linalg.norm(self.contact_force)))
             return False
         if progress.backing_from_xy is None:
             progress.backing_from_xy = self.xy.copy()
+            if progress.peak_force_n < 1.0:
+                self._report_missed_bump(bump, t)
         if elapsed < bump.duration:  # back to where the lean started, the arm still held out
             back = min_jerk((elapsed - bump.pressing_s) / max(bump.duration - bump.pressing_s, 1e-9))
             self.xy = progress.backing_from_xy + back * (progress.origin - progress.backing_from_xy)
@@ -171,6 +176,15 @@ class BodyDriver:
         back = min_jerk((elapsed - bump.duration) / self.config.arm_posture_s)
         self.xy = progress.origin + back * (self._start.xy - progress.origin)
         return False
+
+    def _report_missed_bump(self, bump: Bump, t: float) -> None:
+        """A bump that never touched the robot (the person stood too far): recorded as a miss, so
+        the case's numbers are not taken for a bump's, and warned of."""
+        near = p.getClosestPoints(self.avatar.body_id, self.robot.body_id, 2.0, physicsClientId=self.robot.client)
+        gap = min((x[8] for x in near), default=2.0)
+        self._coupling.reach_misses.append(ReachMiss(t, "bump", bump.part, bump.robot_link, gap))
+        warnings.warn(f"t={t:.2f} s: bump({bump.part!r}, {bump.robot_link!r}) never touched the robot (still "
+                      f"{100 * gap:.0f} cm away when the press ended); walk closer first")
 
     def _lean_in(self, bump: Bump, dt: float) -> np.ndarray:
         """Next pelvis target of a bump, pressing with about ``force_n``.

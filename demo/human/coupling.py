@@ -17,10 +17,12 @@ from demo.human.hand_force import GraspForce
 @dataclass(frozen=True)
 class ReachMiss:
     """A reach that ended, or a grasp that started, ``miss_m`` from where the palm lies on the pad
-    of ``robot_link`` (farther than ``HumanConfig.reach_miss_m``): that pad may never read a touch."""
+    of ``robot_link`` (farther than ``HumanConfig.reach_miss_m``): that pad may never read a touch.
+    A bump that never touched the robot is one too (``hand``: the body part; ``miss_m``: how far
+    the body still was from the robot when the press ended)."""
 
     t: float
-    kind: str          # "reach" or "grasp"
+    kind: str          # "reach", "grasp" or "bump"
     hand: str
     robot_link: str
     miss_m: float

@@ -42,7 +42,8 @@ MEANINGS = {
     "errors": "exceptions caught in the per-frame path (each made its frame stiff)",
     "watchdog_trips": "times the watchdog stiffened the arm for want of a valid estimate",
     "faults": "sensor faults that acted in this scenario (one whose window starts after its end is left out)",
-    "reach_misses": "reaches and grasps that ended more than 5 mm from their pad (action, hand, link, by how much)",
+    "reach_misses": "reaches and grasps that ended more than 5 mm from their pad, and bumps that never touched "
+                    "the robot (action, hand or body part, link, by how much)",
     "numbers_valid": "no: a reach missed its pad, so the numbers above are not those of the script's interaction",
     "metrics_error": "why the scenario's own numbers are missing (its metrics function failed)",
     "wall_s": "wall-clock time the case took",

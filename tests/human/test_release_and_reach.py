@@ -115,3 +115,20 @@ def test_a_short_person_steps_in_for_a_far_pad_and_back_after_letting_go():
         assert human.reach_misses == []
         assert 0.02 < stepped < 0.1
         assert np.linalg.norm(human.avatar.base_pose()[0][:2] - np.array([1.2, -0.3])) < 0.005
+
+
+def test_a_bump_that_never_touches_the_robot_is_recorded_and_warned_of():
+    # a student's bump from a standing spot 1.9 m away: 0 N throughout, and numbers_valid said true
+    far = (Script(0).at(0.0).stand_at((1.9, -0.3), yaw=math.pi).look_at("tool_tip")
+           .at(0.1).bump("torso", "right_wrist", duration=1.5).end_at(2.0))
+    near = load("body_collision").script(0)  # its bump presses on the arm
+    with World(WorldConfig(physics_hz=250.0, recolour_pads=False)) as world:
+        human = ScriptedHuman(world, far, build="male_p50")
+        with pytest.warns(UserWarning, match="never touched the robot"):
+            world.step(int(round(far.duration / world.dt)))
+        (miss,) = human.reach_misses
+    assert (miss.kind, miss.hand, miss.robot_link) == ("bump", "torso", "right_wrist") and miss.miss_m > 0.3
+    with World(WorldConfig(physics_hz=250.0, recolour_pads=False)) as world:
+        human = ScriptedHuman(world, near, build="male_p50")
+        world.step(int(round(near.duration / world.dt)))
+        assert [m for m in human.reach_misses if m.kind == "bump"] == []
