@@ -198,9 +198,10 @@ def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Seque
     uncensored_regain = latency_stats(latency_events(pairs, "case1", "regain", censor=False)[0]).get("_median", math.inf)
     crashed = [(p.episode, c) for p in pairs for c in CASE_STEMS if (p.rows[c]["errors"] or 0) > 0]
     bumps = [p for p in pairs if "bump" in p.details["case1"].get("kinds", [])]
-    bump_force = {(p.episode, c): _bump_peak(p, c) for p in bumps for c in CASE_STEMS}
-    higher = [(p.episode, bump_force[p.episode, "case1"] - bump_force[p.episode, "case2"]) for p in bumps
-              if bump_force[p.episode, "case1"] > bump_force[p.episode, "case2"]]
+    # paired within each (episode, fault) pair: keyed by the episode alone, a sweep of several
+    # faults compared every pair with the last fault's forces
+    differences = [(p, _bump_peak(p, "case1") - _bump_peak(p, "case2")) for p in bumps]
+    higher = [(p.episode, d) for p, d in differences if d > 0]
     sustained = [(_sustained_bump_peak(p, "case1"), _sustained_bump_peak(p, "case2")) for p in bumps]
     sustained_higher = sum(1 for c1, c2 in sustained if c1 is not None and c2 is not None and c1 > c2)
     out = {
@@ -232,9 +233,7 @@ def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Seque
                                               "episodes": [e for e, _ in higher], "max": 0,
                                               "sustained_20ms_value": sustained_higher,
                                               # how much higher, paired: Case 1's minus Case 2's peak
-                                              "mean_difference_n": mean_ci([bump_force[p.episode, "case1"]
-                                                                            - bump_force[p.episode, "case2"]
-                                                                            for p in bumps]),
+                                              "mean_difference_n": mean_ci([d for _, d in differences]),
                                               "met": None if not bumps else not higher},
     }
     if nominal is not None:

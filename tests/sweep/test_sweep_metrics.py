@@ -248,6 +248,18 @@ def test_the_bump_goal_says_how_much_higher_case1_pushes_paired_by_episode():
     assert g["mean_difference_n"]["mean"] == pytest.approx((5.0 - 20.0) / 2) and g["mean_difference_n"]["n"] == 2
 
 
+def test_the_bump_goal_pairs_the_cases_of_each_fault_not_of_each_episode():
+    # keyed by the episode alone, every fault's pair was compared with the last fault's forces:
+    # the page's 700 pairs said 112 of 224 where 153 of 224 are higher
+    from dataclasses import replace
+
+    first = _pair(3, {"peak_force_n": 95.0}, {"peak_force_n": 90.0}, kinds=("bump",))
+    second = replace(_pair(3, {"peak_force_n": 60.0}, {"peak_force_n": 80.0}, kinds=("bump",)), fault="gaze_loss")
+    g = goals([first, second], throughput=None, nominal=None)["bump_peak_force_case1_above_case2"]
+    assert g["value"] == 1 and g["bump_episodes"] == 2 and g["largest_excess_n"] == pytest.approx(5.0)
+    assert g["mean_difference_n"]["mean"] == pytest.approx((5.0 - 20.0) / 2)
+
+
 def test_goal_figures_print_rounded_whatever_their_nesting():
     from demo.sweep.summary import format_figure
 
