@@ -39,11 +39,11 @@ import numpy as np
 
 from .feature_sets import REDUCED_TO_DATASET
 from .observation import LEFT_HAND_POI, RIGHT_HAND_POI, Observation
-from .scaling import FeatureScaling
+from .scaling import SPEED_BASELINE_S, SPEED_EPS_S, FeatureScaling, baseline_references
 
 DEFAULT_POIS = (LEFT_HAND_POI, RIGHT_HAND_POI, "tool_tip", "screen", "workpiece")
 _HISTORY_FRAMES = 16   # frames kept for the speed baseline (0.5 s at 30 Hz)
-_SPEED_EPS_S = 1e-6    # frame times are sums of physics steps: 0.2 s may read 0.19999999
+_SPEED_EPS_S = SPEED_EPS_S  # frame times are sums of physics steps: 0.2 s may read 0.19999999
 
 
 @dataclass(frozen=True)
@@ -68,7 +68,7 @@ class FeatureConfig:
     # at 10 Hz. Over one 0.1 s frame, estimation noise alone reads as fast motion (the gaze
     # angle's frame-to-frame jitter as 3 rad/s), and a model trained on 4 Hz data would see
     # every 10 Hz frame as a moving gaze.
-    speed_baseline_s: float = 0.2
+    speed_baseline_s: float = SPEED_BASELINE_S
 
     def __post_init__(self) -> None:
         if not self.speed_baseline_s >= 0:
@@ -191,10 +191,7 @@ def reduced_from_raw(t_s, gamma, d_m, alpha_rad, scaling: FeatureScaling, d_dot_
     a = scale_to_unit(a_raw, scaling.alpha_max_rad)
     d_dot = scale_to_unit(dd_raw, scaling.d_dot_max_mps)
     baseline = FeatureConfig().speed_baseline_s if speed_baseline_s is None else speed_baseline_s
-    # each frame against the newest one at least the baseline older, else the one before it
-    before = np.arange(t.size) - 1
-    ref = np.searchsorted(t, t - baseline + _SPEED_EPS_S, side="right") - 1
-    ref = np.where(ref < 0, before, np.minimum(ref, before))
+    ref = baseline_references(t, baseline)  # the newest frame at least the baseline older, else the one before
     a_dot = np.zeros_like(a)
     a_dot[1:] = backward_speed(a[1:], a[ref[1:]], t[1:] - t[ref[1:]], scaling.alpha_max_rad,
                                scaling.alpha_dot_max_radps)
@@ -261,19 +258,19 @@ class FeatureExtractor:
         any_used = any_touch if cfg.gating else touch.size > 0
 
         dist_m = hand_sensor_distances_m(np.array((obs.hand_left, obs.hand_right)), obs.sensor_positions)
-        d_dot_mps = 0.0
         if any_used:
             near = dist_m[:, used] if cfg.gating else dist_m
             d_m = float(near.min())
             left_on, right_on = hand_gaze_gates(near)
-            d_dot_mps = self._pair_speed(dist_m, used, d_m, t)
         else:
             d_m, left_on, right_on = math.inf, False, False
+        # before any state changes: a frame refused here leaves the extractor as it was
+        angles = self._gaze_angles(obs, left_on, right_on)
+        d_dot_mps = self._pair_speed(dist_m, used, d_m, t) if any_used else 0.0
         seen = np.isfinite(dist_m)
         self._pair_m[seen], self._pair_t[seen] = dist_m[seen], t
         self._dist_history.append((t, dist_m))
 
-        angles = self._gaze_angles(obs, left_on, right_on)
         if any(a != a for a in angles):  # NaN anywhere: Python's min() would hide it
             alpha_rad = math.nan
         else:

@@ -83,7 +83,7 @@ class Observation:
 def _number(name: str, value) -> float:
     try:
         return float(value)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise ValueError(f"{name} must be a number, got {value!r}") from None
 
 
@@ -91,7 +91,7 @@ def _array(name: str, value) -> np.ndarray:
     """``value`` as a float array, or a ValueError naming the field (not numpy's own words)."""
     try:
         return np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
+    except (TypeError, ValueError, OverflowError) as exc:
         raise ValueError(f"{name} must be numbers of one shape, got {value!r:.80} ({exc})") from None
 
 

@@ -25,7 +25,7 @@ if TYPE_CHECKING:  # model files need scikit-learn (1-1.5 s to import): only whe
 @dataclass(frozen=True, slots=True)
 class IntentionEstimate:
     """One frame's decision. ``raw``: the classifier's 0/1 (0 when not ``valid``); ``smoothed``:
-    the mean of ``raw`` over the window; ``intentional``: ``smoothed >= threshold``."""
+    the mean of ``raw`` over the window; ``intentional``: ``smoothed > threshold`` (strictly)."""
 
     t: float
     features: FrameFeatures
@@ -83,7 +83,10 @@ class IntentionRecognizer:
     def update(self, obs: Observation) -> IntentionEstimate:
         features = self.extractor.update(obs)
         x = features.reduced[self._inputs]
-        valid = bool(np.isfinite(x).all())
+        # A model with the touch sensors needs the whole frame, whatever columns it reads: a TS+GA
+        # ablation on a touch with both hands unseen read a finite gaze angle (the hands' POIs
+        # gated off) and said intentional. Without them (HP-only) its own columns decide.
+        valid = features.valid if self.feature_set.gating else bool(np.isfinite(x).all())
         raw = int(self._predict_one(x)) if valid else 0
         smoothed = self.smoother.update(features.t, raw)
         return IntentionEstimate(features.t, features, raw, smoothed.mean, smoothed.intentional, valid)

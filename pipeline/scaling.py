@@ -24,6 +24,19 @@ from .errors import InputError
 
 # the share of training hand speeds at or under d_dot_max (see the module's docstring)
 HAND_SPEED_QUANTILE = 0.995
+# The reduced vector's speeds are taken against the newest earlier frame at least this much older
+# (pipeline.features.FeatureConfig.speed_baseline_s), and so are the gaze speeds the scale is
+# fitted on. Frame times are sums of physics steps: 0.2 s may read 0.19999999.
+SPEED_BASELINE_S = 0.2
+SPEED_EPS_S = 1e-6
+
+
+def baseline_references(t: np.ndarray, baseline_s: float = SPEED_BASELINE_S) -> np.ndarray:
+    """For each frame, the index of the newest earlier one at least ``baseline_s`` older, else of
+    the one before it (index -1 for the first frame)."""
+    before = np.arange(t.size) - 1
+    ref = np.searchsorted(t, t - baseline_s + SPEED_EPS_S, side="right") - 1
+    return np.where(ref < 0, before, np.minimum(ref, before))
 
 
 @dataclass(frozen=True)
@@ -79,7 +92,9 @@ class FeatureScaling:
 
         ``d_m`` is the frame's smallest hand-to-active-sensor distance (inf when it has none),
         ``d_dot_mps`` its hand speed, and ``alpha_rad`` its smallest gaze angle. The gaze speed
-        is the backward difference between consecutive frames where both have an angle. An
+        is the backward difference against the frame the feature takes it against
+        (:func:`baseline_references`: the one before at 4-5 Hz, two back at 10 Hz), where both
+        have an angle; one-step differences at 10 Hz gave a scale that GS never reached. An
         episode given as ``(t_s, d_m, alpha_rad)`` takes its hand speeds the same way from d_m,
         between consecutive frames that both have a touch.
         """
@@ -95,7 +110,8 @@ class FeatureScaling:
             a_all.append(a)
             with np.errstate(invalid="ignore"):
                 dd_all.append(speed[0] if speed else np.abs(np.diff(d)) / dt)
-                da_all.append(np.abs(np.diff(a)) / dt)
+                ref = baseline_references(t)[1:]
+                da_all.append(np.abs(a[1:] - a[ref]) / (t[1:] - t[ref]))
         if not d_all:
             raise InputError("fit_episodes: no episodes")
         return cls.fit(np.concatenate(d_all), np.concatenate(dd_all),

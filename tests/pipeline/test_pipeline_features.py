@@ -275,3 +275,38 @@ def test_hand_speed_scale_is_a_high_quantile_not_one_keypoint_jump():
     assert scale_to_unit(5.7, robust.d_dot_max_mps) == 1.0
     with pytest.raises(ValueError, match="hand_speed_quantile"):
         FeatureScaling.fit(d_dot_mps=speeds, hand_speed_quantile=0.2, **others)
+
+
+@pytest.mark.parametrize("hz", [4.0, 10.0])
+def test_the_gaze_speed_scale_is_fitted_as_the_feature_takes_it(hz):
+    # the feature takes its speed over at least 0.2 s; fitted on one-step differences, the scale
+    # at 10 Hz was one GS never reached (its largest value 0.59)
+    rng = np.random.default_rng(1)
+    t = np.arange(60) / hz
+    alpha = np.abs(np.cumsum(rng.normal(0.0, 0.2, t.size)))
+    d = rng.uniform(0.05, 0.5, t.size)
+    scaling = FeatureScaling.fit_episodes([(t, d, alpha, np.full(t.size, 0.1))])
+    gs = reduced_from_raw(t, np.ones(t.size), d, alpha, scaling, np.full(t.size, 0.1))[:, 4]
+    assert gs.max() == pytest.approx(1.0)
+
+
+def test_a_refused_frame_leaves_the_extractor_as_it_was():
+    # a frame without a point of interest was refused after the distances were already kept: the
+    # same frame, mended, then divided by a zero time step
+    extractor = FeatureExtractor(SCALING)
+    bad = frame(0.0, touched=[0])
+    with pytest.raises(ValueError, match="no point of interest 'screen'"):
+        extractor.update(Observation(0.0, bad.touch, SENSORS, LEFT, RIGHT, HEAD, GAZE,
+                                     {k: v for k, v in POIS.items() if k != "screen"}))
+    (again,) = [extractor.update(frame(0.0, touched=[0]))]
+    (fresh,) = features(frame(0.0, touched=[0]))
+    np.testing.assert_array_equal(again.reduced, fresh.reduced)
+
+
+@pytest.mark.parametrize("field", ["t", "hand_left", "touch"])
+def test_a_number_too_large_for_a_float_is_refused_naming_the_field(field):
+    big = 10 ** 400
+    values = dict(t=0.0, touch=[0.0, 0.0, 0.0, 0.0], sensor_positions=SENSORS, hand_left=LEFT)
+    values[field] = big if field == "t" else [big] * len(np.atleast_1d(values[field]))
+    with pytest.raises(ValueError, match=f"Observation.{field}"):
+        Observation(**values)

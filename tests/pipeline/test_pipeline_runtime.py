@@ -69,6 +69,18 @@ def test_no_touch_is_unintentional():
     assert out[-1].features.d == 1.0
 
 
+@pytest.mark.parametrize("feature_set", ["TS+GA", "TS+GA+GS", "TS"])
+def test_a_model_with_the_touch_sensors_needs_the_whole_frame_whatever_it_reads(feature_set):
+    # a TS+GA ablation read a finite gaze angle on a touch with both hands unseen (their POIs gated
+    # off) and said intentional
+    rec = recognizer(feature_set)
+    nan3 = np.full(3, np.nan)
+    unseen = Observation(0.0, np.array([1.0, 0.0]), SENSORS, nan3, nan3, HEAD, AT_TOOL,
+                         {**POIS, "left_hand": (np.nan, np.nan), "right_hand": (np.nan, np.nan)})
+    estimate = rec.update(unseen)
+    assert not estimate.valid and estimate.raw == 0 and not estimate.intentional
+
+
 def test_hp_only_model_ignores_the_gaze_and_is_ungated():
     rec = recognizer("HP")
     assert not rec.extractor.config.gating
