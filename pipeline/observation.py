@@ -32,6 +32,9 @@ class Observation:
     - ``head_px`` / ``gaze_px``: (2,) head centroid H and gaze point G (image pixels); NaN when
       there is no gaze estimate.
     - ``poi_px``: points of interest by name -> (2,) image pixels (NaN when not visible).
+    - ``image_size_px``: (width, height) of the camera image, if known: a head centroid outside it
+      (by more than a pixel) is no measurement and is unknown. The gaze point G may lie outside:
+      it is H plus a direction.
 
     Every value must be finite to be used: an infinite one is stored as NaN, unknown, so a
     sensor that reports "infinitely far" can never make a frame valid; so is a pixel coordinate
@@ -47,6 +50,7 @@ class Observation:
     head_px: np.ndarray = field(default_factory=lambda: NAN2.copy())
     gaze_px: np.ndarray = field(default_factory=lambda: NAN2.copy())
     poi_px: Mapping[str, np.ndarray] = field(default_factory=dict)
+    image_size_px: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
         if not math.isfinite(_number("Observation.t", self.t)):
@@ -78,6 +82,16 @@ class Observation:
                 raise ValueError(f"Observation.poi_px[{key!r}] must have 2 values (pixels), got {pixel.size}")
             pois[str(key)] = _unknown_if_implausible_px(pixel)
         object.__setattr__(self, "poi_px", pois)
+        if self.image_size_px is not None:
+            size = _array("Observation.image_size_px", self.image_size_px).reshape(-1)
+            if size.size != 2 or not (np.isfinite(size).all() and (size > 0).all()):
+                raise ValueError(f"Observation.image_size_px must be (width, height) > 0, got {self.image_size_px!r}")
+            object.__setattr__(self, "image_size_px", (float(size[0]), float(size[1])))
+            head = self.head_px
+            with np.errstate(invalid="ignore"):
+                outside = bool(((head < -1.0) | (head > size + 1.0)).any())
+            if outside:  # a head centroid of 5000 px in a 424 px image put every POI in one direction
+                object.__setattr__(self, "head_px", np.full(2, np.nan))
 
 
 def _number(name: str, value) -> float:

@@ -50,8 +50,10 @@ def observation_for_user(
     head_px=NAN2,
     gaze_px=NAN2,
     poi_px: Mapping[str, np.ndarray] | None = None,
+    image_size_px: tuple[float, float] | None = None,
 ) -> Observation:
-    """:func:`build_observation` for a user already picked (None: no plausible skeleton)."""
+    """:func:`build_observation` for a user already picked (None: no plausible skeleton).
+    ``image_size_px``: the camera image's (width, height), if known (see :class:`Observation`)."""
     hands = {"left_wrist": NAN3, "right_wrist": NAN3}
     hand_px = {"left_wrist": NAN2, "right_wrist": NAN2}
     if user is not None:
@@ -71,4 +73,5 @@ def observation_for_user(
         head_px=head_px,
         gaze_px=gaze_px,
         poi_px=pois,
+        image_size_px=image_size_px,
     )

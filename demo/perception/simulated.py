@@ -173,6 +173,8 @@ class Perception:
         seen = self.perceive(frame)
         skin = self.world.skin
         touch = self.touch_values()
+        camera = self.world.camera.config
         observation = observation_for_user(seen.t, touch, skin.sensor_positions(), seen.user,
-                                           seen.head_px, seen.gaze_px, seen.poi_px)
+                                           seen.head_px, seen.gaze_px, seen.poi_px,
+                                           image_size_px=(camera.width_px, camera.height_px))
         return observation, seen

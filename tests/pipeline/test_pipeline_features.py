@@ -1,6 +1,7 @@
 """Per-frame features against numbers worked out by hand (paper eqs. 1-5, docs/method.md)."""
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -310,3 +311,18 @@ def test_a_number_too_large_for_a_float_is_refused_naming_the_field(field):
     values[field] = big if field == "t" else [big] * len(np.atleast_1d(values[field]))
     with pytest.raises(ValueError, match=f"Observation.{field}"):
         Observation(**values)
+
+
+def test_a_head_outside_the_image_is_unknown_when_the_image_size_is_given():
+    # (5000, 5000) with the gaze 10 px off it: every point of interest in one direction, alpha' 0,
+    # "looking at the task", on a valid frame
+    far = dict(head=(5000.0, 5000.0), gaze=(4990.0, 4990.0))
+    (unbounded,) = features(frame(touched=[0], **far))
+    assert unbounded.valid and unbounded.alpha < 0.01  # the pipeline alone cannot tell
+    obs = frame(touched=[0], **far)
+    (bounded,) = features(dataclasses.replace(obs, image_size_px=(424, 240)))
+    assert not bounded.valid and np.isnan(bounded.alpha)
+    (inside,) = features(dataclasses.replace(frame(touched=[0]), image_size_px=(424, 240)))
+    assert inside.valid and inside.alpha == pytest.approx(ALPHA_LEFT)
+    with pytest.raises(ValueError, match="image_size_px"):
+        dataclasses.replace(obs, image_size_px=(0, 240))
