@@ -285,11 +285,13 @@ class Script:
         if len(given) != 1:
             raise ValueError(f"guide needs exactly one of path, velocity or toward; got {given or 'none'}")
         if path is not None:
-            if isinstance(path, str) or np.ndim(path) != 2:
-                raise ValueError(f"guide path must be a non-empty list of 3D points (m), got {path!r}")
-            path = tuple(_v.in_cell("guide path point", _v.point_3d("guide path point", point)) for point in path)
-            if not path:
-                raise ValueError("guide path must be a non-empty list of 3D points (m)")
+            try:
+                points = None if isinstance(path, str) else list(path)
+            except TypeError:
+                points = None
+            if not points or any(isinstance(point, (str, int, float, np.number)) for point in points):
+                raise ValueError(f"guide path must be a non-empty list of 3D points (m), got {path!r:.80}")
+            path = tuple(_v.in_cell("guide path point", _v.point_3d("guide path point", point)) for point in points)
         if velocity is not None:
             velocity = _v.point_3d("guide velocity (m/s)", velocity)
             _v.speed("guide velocity's length (m/s)", max(float(np.linalg.norm(velocity)), 1e-300))

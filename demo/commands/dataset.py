@@ -54,7 +54,7 @@ def run(args) -> int:
           f"perception could not give ({s.dropped_touch} during a touch)")
     print(f"scaling: {s.scaling.to_dict()}")
     if s.script_warnings:
-        print(f"{s.script_warnings} script warnings (reaches the person could not complete from where they stood)")
+        print(f"{s.script_warnings} script warnings (reaches the person could not complete, or bumps that never touched, from where they stood)")
     cores = max(1, min(args.jobs, os.cpu_count() or 1))
     print(f"{s.wall_s:.1f} s wall with {args.jobs} job(s): {s.frames / (s.wall_s * cores):.1f} labelled "
           f"(written) frames per second per core, {s.simulated_frames / s.episode_cpu_s:.1f} simulated "

@@ -44,7 +44,8 @@ MEANINGS = {
     "faults": "sensor faults that acted in this scenario (one whose window starts after its end is left out)",
     "reach_misses": "reaches and grasps that ended more than 5 mm from their pad, and bumps that never touched "
                     "the robot (action, hand or body part, link, by how much)",
-    "numbers_valid": "no: a reach missed its pad, so the numbers above are not those of the script's interaction",
+    "numbers_valid": "no: a reach missed its pad or a bump never touched the robot, so the numbers above are not "
+                     "those of the script's interaction",
     "metrics_error": "why the scenario's own numbers are missing (its metrics function failed)",
     "wall_s": "wall-clock time the case took",
     "sim_s": "simulated time of the case",

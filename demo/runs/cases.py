@@ -92,12 +92,12 @@ def fail_safe_counts(result: CaseResult, faults) -> dict:
     """What went wrong in a case and how the fail-safe took it: the faults asked for, the frames
     that could not be used, the exceptions caught, the watchdog's interventions, the reaches
     that did not reach (then the scenario's numbers are not to be trusted)."""
-    from demo.sensors.faults import parse_fault
-
     invalid = sum(not r.valid for r in result.records)
     misses = [m.to_dict() for m in getattr(result, "reach_misses", ())]
-    # a compare's fault window may start after a shorter scenario's end: it did not act there
-    acting = [f for f in faults if parse_fault(f).t0 < result.sim_s]
+    # a compare's fault window may start after a shorter scenario's end, or its delay outlast
+    # it: such a fault did not act there
+    parsed = [(f, parse_fault(f)) for f in faults]
+    acting = [f for f, fault in parsed if fault.t0 < result.sim_s and getattr(fault, "delay_s", 0.0) < result.sim_s]
     return {"faults": acting, "invalid_frames": invalid,
             "invalid_fraction": invalid / len(result.records) if result.records else None,
             "errors": result.errors, "watchdog_trips": result.watchdog_trips,

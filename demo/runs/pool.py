@@ -27,36 +27,33 @@ class Interrupted(Exception):
 
 def _worker_start(parent_pid: int) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _watch(parent_pid)
 
-    def watch_parent() -> None:
-        while True:
-            if os.getppid() != parent_pid:  # reparented: the parent is gone
-                os._exit(1)
+
+def _watch(parent_pid: int) -> None:
+    """End this process once it is reparented: its parent is gone, and nobody will read what it makes."""
+    def watch() -> None:
+        while os.getppid() == parent_pid:
             time.sleep(0.5)
+        os._exit(1)
 
-    threading.Thread(target=watch_parent, daemon=True).start()
+    threading.Thread(target=watch, daemon=True, name="watch-parent").start()
 
 
 _watching_parent = False
 
 
-def watch_parent() -> None:
+def watch_parent(main_pid: int) -> None:
     """In a worker process of another pool (joblib's loky, for datasets and sweeps): end this
     process when its parent is gone, as :func:`worker_pool`'s workers do. Call it at the start of
-    each task; the first call starts the watch. Never in the main process: a shell that closes
-    would end the run."""
+    each task with the pid of the process that made the pool; the first call starts the watch.
+    Nothing in that process itself (joblib may run the tasks there): a shell that closes would
+    end the run."""
     global _watching_parent
-    if _watching_parent:
+    if _watching_parent or os.getpid() == main_pid:
         return
     _watching_parent = True
-    parent = os.getppid()
-
-    def watch() -> None:
-        while os.getppid() == parent:
-            time.sleep(0.5)
-        os._exit(1)  # reparented: the parent is gone, and nobody will read what this worker makes
-
-    threading.Thread(target=watch, daemon=True, name="watch-parent").start()
+    _watch(os.getppid())
 
 
 def worker_pool(n: int) -> ProcessPoolExecutor:

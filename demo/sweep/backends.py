@@ -12,6 +12,7 @@ the rows do not depend on the backend, since each pair carries its own seeds.
 """
 from __future__ import annotations
 
+import os
 from typing import Iterable, Iterator
 
 from demo.sweep.worker import PairTask, run_pair_safe
@@ -25,13 +26,14 @@ def run_local(tasks: list[PairTask], jobs: int) -> Iterator:
     from joblib import Parallel, delayed
 
     parallel = Parallel(n_jobs=min(jobs, len(tasks)), backend="loky", return_as="generator_unordered")
-    yield from parallel(delayed(_run_pair_in_worker)(task) for task in tasks)
+    main = os.getpid()
+    yield from parallel(delayed(_run_pair_in_worker)(task, main) for task in tasks)
 
 
-def _run_pair_in_worker(task: PairTask):
+def _run_pair_in_worker(task: PairTask, main_pid: int):
     from demo.runs.pool import watch_parent
 
-    watch_parent()  # a sweep whose process is killed leaves no worker behind
+    watch_parent(main_pid)  # a sweep whose process is killed leaves no worker behind
     return run_pair_safe(task)
 
 

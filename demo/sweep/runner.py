@@ -82,6 +82,7 @@ def run_sweep(config: SweepConfig, out: Path, progress: bool = True) -> SweepOut
     settings = config.settings  # draws plans and reads the robot's data: once
     check_settings(out, settings)
     done = read_rows(out / CSV_NAME)
+    _warn_of_older_spellings(done, config)
     episodes = [draw_episode(config.seed, i, config.seconds) for i in range(config.episodes)]
     tasks = plan_tasks(config, episodes, done)
     skipped = len(episodes) * len(config.faults) - len(tasks)
@@ -139,6 +140,23 @@ def write_outputs(config: SweepConfig, out: Path, episodes: list[SweepEpisode], 
     if pairs:
         write_report(out / REPORT_NAME, summary, pairs, faults)
     return summary
+
+
+def _warn_of_older_spellings(done: dict, config: SweepConfig) -> None:
+    """Rows of a folder made before faults had one spelling (``camera_drop@1.0-3.0``) keep their
+    name, and the same fault asked for now (``camera_drop@1-3``) runs again: say so."""
+    from demo.sweep.config import NO_FAULT, parse_fault_choice
+    from pipeline.errors import InputError
+
+    asked = {c.spec for c in config.faults}
+    for name in sorted({key[2] for key in done} - asked - {NO_FAULT}):
+        try:
+            spelled = parse_fault_choice(name, config.seconds).spec
+        except InputError:
+            continue
+        if spelled in asked:
+            print(f"note: the rows of {name!r} here are {spelled!r} spelled as before; they are not reused, and "
+                  f"{spelled!r} runs again under its one spelling", file=sys.stderr)
 
 
 def _previous_summary(out: Path) -> dict:

@@ -38,7 +38,7 @@ def test_the_default_model_carries_over_to_the_papers_recordings(tmp_path, wong2
     out = tmp_path / "real.json"
     assert cli.main(["eval", "--train", "default", "--test", str(real[0]), "--json", str(out)]) == 0
     result = json.loads(out.read_text())
-    # measured 0.673 and 0.850 with the committed data; the goal of issue 11 is 0.75 and 0.84
+    # measured 0.729 and 0.851 with the committed data; the goal of issue 11 is 0.75 and 0.84
     # (the paper-style figure meets it, the true F1 does not: the model misses real intentional
     # touches whose gaze angle is wider than any the simulated users show)
     assert result["f1"] >= 0.66 and result["f1_paper"] >= 0.84

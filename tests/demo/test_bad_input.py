@@ -74,6 +74,8 @@ ODD = {
     "odd_grasp_link": ('.reach("right", "right_wrist").at(1.4).grasp("right", 5)', "grasp link must be a name"),
     "odd_flat_path": ('.reach("right", "right_wrist").at(1.4).grasp("right").guide("right", path=(0.6, -0.4, 1.0))',
                       "guide path must be a non-empty list of 3D points"),
+    "odd_ragged_path": ('.reach("right", "right_wrist").at(1.4).grasp("right")'
+                        '.guide("right", path=[(0.6, -0.4, 1.0), (0.6, -0.4)])', "guide path point must be 3 finite"),
     "odd_degrees": ('.look_away(60)', "look_away angle is 60: angles are radians"),
     "odd_centimetres": ('.walk_to((120, -30))', "walk_to x is 120, beyond 10: metres"),
     "odd_milliseconds": ('.reach("right", "right_wrist", duration=1200)', "reach duration is 1200, beyond 30: seconds"),

@@ -8,6 +8,7 @@ import signal
 import subprocess
 import sys
 import textwrap
+import threading
 import time
 from pathlib import Path
 
@@ -288,3 +289,12 @@ def test_a_scenario_build_is_a_name_and_metrics_must_fit_json():
     with pytest.warns(UserWarning, match="its metrics failed"):
         numbers = scenario_numbers(odd, SimpleNamespace(records=[]))
     assert "metrics" in numbers["metrics_error"]
+
+
+def test_the_parent_watch_never_runs_in_the_process_that_made_the_pool():
+    # joblib may run the tasks in the calling process: watching there, a closing shell ended the run
+    from demo.runs import pool
+
+    pool.watch_parent(os.getpid())
+    assert not pool._watching_parent
+    assert not [t for t in threading.enumerate() if t.name == "watch-parent"]

@@ -122,7 +122,7 @@ def test_a_line_cut_inside_its_last_field_is_no_row(two_jobs):
     text = (two_jobs / "sweep.csv").read_text()
     cut = two_jobs.parent / "cut"
     cut.mkdir(exist_ok=True)
-    (cut / "sweep.csv").write_text(text[:-2])  # "...,0\r\n" -> "...,": the right number of fields
+    (cut / "sweep.csv").write_text(text[:-2])  # its line ending lost: every field there, yet cut
     assert len(read_rows(cut / "sweep.csv")) == len(read_rows(two_jobs / "sweep.csv")) - 1
 
 
@@ -157,6 +157,7 @@ def test_ray_backend_gives_the_local_rows(two_jobs, tmp_path):
     (["--faults", "none,camera_frieze"], "--faults"),
     (["--faults", "camera_delay:fast"], "--faults"),
     (["--faults", "camera_freeze@5-3"], "--faults"),
+    (["--faults", "pad_delay:6"], "--faults"),  # as long as the 6 s episodes: nothing would arrive
     (["--faults", "camera_freeze@7-9"], "--seconds"),
     (["--faults", "pad_stuck_on:no_such_pad"], "--faults"),
     (["--faults", "none", "--episodes", "0"], "--episodes"),
@@ -286,3 +287,13 @@ def test_the_fingerprints_follow_the_planners_code_and_the_robots_data(tmp_path,
     (out / "sweep.csv").write_text(",".join(HEADER) + "\n")
     assert main(ARGS + ["--faults", "none", "--out", str(out)]) == 2
     assert "robot_model 'fedcba9876543210'" in capsys.readouterr().err
+
+
+def test_rows_of_an_older_spelling_are_named_when_they_are_not_reused(capsys):
+    from demo.sweep.config import SweepConfig, parse_fault_list
+    from demo.sweep.runner import _warn_of_older_spellings
+
+    config = SweepConfig(episodes=1, faults=parse_fault_list("none,camera_drop@1-3", 6.0), seconds=6.0)
+    _warn_of_older_spellings({(0, 1, "camera_drop@1.0-3.0", "case1"): {}, (0, 1, "none", "case1"): {}}, config)
+    err = capsys.readouterr().err
+    assert "'camera_drop@1.0-3.0'" in err and "'camera_drop@1-3' runs again" in err
