@@ -41,11 +41,7 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-class _Terminated(KeyboardInterrupt):
-    """SIGTERM, taking the path Ctrl-C takes (exit code 143, not 130)."""
-
-
-_terminated = False
+_terminated = False  # SIGTERM came: the command exits 143, not Ctrl-C's 130
 
 
 def _stop_like_ctrl_c(signum, frame):
@@ -54,7 +50,7 @@ def _stop_like_ctrl_c(signum, frame):
     # summary of what finished. `run` and `compare` install their own handler while they run.
     global _terminated
     _terminated = True
-    raise _Terminated
+    raise KeyboardInterrupt
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -226,13 +226,13 @@ class CellEnv:
         """Physics (and video frames) up to the next pipeline frame; True when the case is over."""
         step, every = self._step_index, self.pipeline_every
         while True:
-            if self.video is not None:
-                while self._video_step(self._video_k) <= step:  # frames k / fps apart: a 30 fps video is 30 fps
-                    if self._video_step(self._video_k) == step:
+            next_video = self.n_steps + 1
+            if self.video is not None:  # frames k / fps apart: a 30 fps video is 30 fps
+                while (next_video := self._video_step(self._video_k)) <= step:
+                    if next_video == step:
                         self.video.capture()
                     self._video_k += 1
-            next_stop = min(_next_multiple(step, every),
-                            self._video_step(self._video_k) if self.video is not None else self.n_steps + 1)
+            next_stop = min(_next_multiple(step, every), next_video)
             if next_stop > self.n_steps:
                 self._step_index = step
                 return True

@@ -77,13 +77,13 @@ def check_fault_windows(faults, scenarios, seed: int) -> None:
     script_seed = case_seeds(seed)["script"]
     longest = max(scenario.script(script_seed).duration for scenario in scenarios)
     for fault in faults:
+        if fault.acts_within(longest):
+            continue
         if fault.t0 >= longest:
             raise InputError(f"--fault {fault.spec!r}: the window starts at or after the end of the scenario "
                              f"({longest:g} s), so the fault would never act")
-        delay = getattr(fault, "delay_s", 0.0)
-        if delay >= longest:
-            raise InputError(f"--fault {fault.spec!r}: a delay of {delay:g} s is as long as the scenario "
-                             f"({longest:g} s) or longer: nothing would arrive (seconds, not milliseconds?)")
+        raise InputError(f"--fault {fault.spec!r}: a delay of {fault.delay_s:g} s is as long as the scenario "
+                         f"({longest:g} s) or longer: nothing would arrive (seconds, not milliseconds?)")
 
 
 def run_json_fields(options: CaseOptions) -> dict:

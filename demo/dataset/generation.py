@@ -285,8 +285,10 @@ def record_all(specs: list[EpisodeSpec], config: GenerationConfig, jobs: int = 1
     if jobs == 1 or len(todo) <= 1:
         results = (_indexed(spec, config.physics_hz, config.pipeline_hz) for spec in todo)
     else:
+        from demo.runs.pool import call_watched
+
         main = os.getpid()
-        tasks = (delayed(_indexed_in_worker)(spec, config.physics_hz, config.pipeline_hz, main) for spec in todo)
+        tasks = (delayed(call_watched)(main, _indexed, spec, config.physics_hz, config.pipeline_hz) for spec in todo)
         results = Parallel(n_jobs=min(jobs, len(todo)), return_as="generator_unordered")(tasks)
     with tqdm(total=len(specs), initial=len(done), unit="episode", desc="episodes", disable=not progress,
               file=sys.stderr) as bar:
@@ -301,13 +303,6 @@ def record_all(specs: list[EpisodeSpec], config: GenerationConfig, jobs: int = 1
 def _indexed(spec: EpisodeSpec, physics_hz: float, pipeline_hz: float) -> tuple[int, EpisodeRecording]:
     return spec.index, record_episode(spec, physics_hz, pipeline_hz)
 
-
-def _indexed_in_worker(spec: EpisodeSpec, physics_hz: float, pipeline_hz: float,
-                       main_pid: int) -> tuple[int, EpisodeRecording]:
-    from demo.runs.pool import watch_parent
-
-    watch_parent(main_pid)  # a dataset run whose process is killed leaves no worker behind
-    return _indexed(spec, physics_hz, pipeline_hz)
 
 
 def generate_dataset(config: GenerationConfig, out_csv: str | Path, jobs: int = 1,

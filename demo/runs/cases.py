@@ -54,7 +54,7 @@ def run_one_case(job: CaseJob) -> tuple[str, str, dict, dict]:
     stem = job.case.file_stem
     with CaseRecorder.for_case(scenario_dir, job.case, video=config.video) as rec:
         result = run_case(scenario, config, model, full, recorder=rec)
-    summary = {**scenario_numbers(scenario, result), **fail_safe_counts(result, job.faults)}
+    summary = {**scenario_numbers(scenario, result), **fail_safe_counts(result, config.faults)}
     # what every case reports whatever its scenario's metrics (the comparison sums the sim time)
     summary.setdefault("wall_s", result.wall_s)
     summary.setdefault("sim_s", result.sim_s)
@@ -89,16 +89,15 @@ def run_one_case_in_worker(job: CaseJob):
 
 
 def fail_safe_counts(result: CaseResult, faults) -> dict:
-    """What went wrong in a case and how the fail-safe took it: the faults asked for, the frames
+    """What went wrong in a case and how the fail-safe took it: the faults (parsed, as the case
+    ran them) that acted, the frames
     that could not be used, the exceptions caught, the watchdog's interventions, the reaches
     that did not reach (then the scenario's numbers are not to be trusted)."""
     invalid = sum(not r.valid for r in result.records)
     misses = [m.to_dict() for m in getattr(result, "reach_misses", ())]
     # a compare's fault window may start after a shorter scenario's end, or its delay outlast
     # it: such a fault did not act there
-    parsed = [(f, parse_fault(f)) for f in faults]
-    acting = [f for f, fault in parsed if fault.t0 < result.sim_s and getattr(fault, "delay_s", 0.0) < result.sim_s]
-    return {"faults": acting, "invalid_frames": invalid,
+    return {"faults": [f.spec for f in faults if f.acts_within(result.sim_s)], "invalid_frames": invalid,
             "invalid_fraction": invalid / len(result.records) if result.records else None,
             "errors": result.errors, "watchdog_trips": result.watchdog_trips,
             "reach_misses": misses, "numbers_valid": not misses}

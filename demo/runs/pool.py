@@ -56,6 +56,13 @@ def watch_parent(main_pid: int) -> None:
     _watch(os.getppid())
 
 
+def call_watched(main_pid: int, fn, *args):
+    """``fn(*args)`` in a joblib worker that ends itself if the process ``main_pid`` (which made
+    the pool) is killed: a dataset or a sweep leaves no worker behind."""
+    watch_parent(main_pid)
+    return fn(*args)
+
+
 def worker_pool(n: int) -> ProcessPoolExecutor:
     return ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("spawn"),
                                initializer=_worker_start, initargs=(os.getpid(),))

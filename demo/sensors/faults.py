@@ -58,6 +58,9 @@ class Delay(Fault):
         delayed = _newest_captured_by(self._queue, t - self.delay_s)  # also drops what is too old to matter
         return delayed if self.active(t) else reading
 
+    def acts_within(self, duration_s: float) -> bool:
+        return super().acts_within(duration_s) and self.delay_s < duration_s  # else nothing arrives
+
     def reset(self) -> None:
         self._queue.clear()
 

@@ -46,6 +46,11 @@ class Fault:
     def active(self, t: float) -> bool:
         return self.t0 <= t < self.t1
 
+    def acts_within(self, duration_s: float) -> bool:
+        """Whether the fault can change anything in a run of ``duration_s`` (its window starts
+        before the end); a fault that never would is refused, or not listed as having acted."""
+        return self.t0 < duration_s
+
     def apply(self, reading: Reading, t: float, rng: np.random.Generator) -> Reading | None:
         raise NotImplementedError
 

@@ -26,15 +26,10 @@ def run_local(tasks: list[PairTask], jobs: int) -> Iterator:
     from joblib import Parallel, delayed
 
     parallel = Parallel(n_jobs=min(jobs, len(tasks)), backend="loky", return_as="generator_unordered")
+    from demo.runs.pool import call_watched
+
     main = os.getpid()
-    yield from parallel(delayed(_run_pair_in_worker)(task, main) for task in tasks)
-
-
-def _run_pair_in_worker(task: PairTask, main_pid: int):
-    from demo.runs.pool import watch_parent
-
-    watch_parent(main_pid)  # a sweep whose process is killed leaves no worker behind
-    return run_pair_safe(task)
+    yield from parallel(delayed(call_watched)(main, run_pair_safe, task) for task in tasks)
 
 
 def run_ray(tasks: list[PairTask], jobs: int, address: str | None = None) -> Iterator:

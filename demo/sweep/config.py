@@ -69,10 +69,9 @@ def parse_fault_choice(text: str, seconds: float) -> FaultChoice:
             raise InputError(f"--faults: {text!r}: the window starts at or after the episode's end ({seconds:g} s, "
                              "--seconds)")
         window = (float(fault.t0), float(fault.t1))
-    delay = getattr(fault, "delay_s", 0.0)
-    if delay >= seconds:
-        raise InputError(f"--faults: {text!r}: a delay of {delay:g} s is as long as an episode ({seconds:g} s, "
-                         "--seconds) or longer: nothing would arrive")
+    if not fault.acts_within(seconds):  # the window is checked above: the delay outlasts an episode
+        raise InputError(f"--faults: {text!r}: a delay of {fault.delay_s:g} s is as long as an episode "
+                         f"({seconds:g} s, --seconds) or longer: nothing would arrive")
     _check_pad(fault, text)
     return FaultChoice(canonical_spec(name, params or DEFAULT_PARAMS.get(name, ()), window), window)
 

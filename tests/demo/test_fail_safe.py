@@ -216,5 +216,6 @@ def test_a_fault_window_after_a_scenarios_end_is_not_listed_as_acting_there():
     from demo.runs.cases import fail_safe_counts
 
     result = SimpleNamespace(records=[], sim_s=5.0, errors=0, watchdog_trips=0, reach_misses=())
-    counts = fail_safe_counts(result, ["camera_freeze@6-7", "gaze_loss@4-9", "camera_drop"])
+    faults = [parse_fault(f) for f in ("camera_freeze@6-7", "gaze_loss@4-9", "camera_drop")]
+    counts = fail_safe_counts(result, faults)
     assert counts["faults"] == ["gaze_loss@4-9", "camera_drop"]
