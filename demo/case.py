@@ -11,6 +11,7 @@ identical human script and seeds, so they are paired.
 """
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 from typing import Sequence
@@ -20,6 +21,7 @@ import numpy as np
 from demo.recording.case_video import VideoConfig
 from demo.recording.records import FrameRecord, active_event
 from demo.safety import Case
+from pipeline.errors import InputError
 
 
 @dataclass(frozen=True)
@@ -45,8 +47,7 @@ class CaseConfig:
     def __post_init__(self) -> None:
         if not isinstance(self.case, Case):
             raise ValueError(f"CaseConfig.case must be a demo.safety.Case, got {self.case!r}")
-        if not self.pipeline_hz > 0 or not self.physics_hz > 0:
-            raise ValueError("CaseConfig.pipeline_hz and physics_hz must be > 0")
+        check_rates(self.physics_hz, self.pipeline_hz, ("CaseConfig.physics_hz", "CaseConfig.pipeline_hz"))
         check_camera(self.case, self.camera)
 
     @property
@@ -56,6 +57,18 @@ class CaseConfig:
     @property
     def watchdog_budget_s(self) -> float:
         return self.watchdog_s if self.watchdog_s is not None else 2.5 * self.pipeline_period_s
+
+
+def check_rates(physics_hz, pipeline_hz, names=("physics_hz", "pipeline_hz")) -> None:
+    """Both rates finite numbers > 0 (Hz), the pipeline no faster than the physics it runs on
+    (it runs every round(physics_hz / pipeline_hz) steps: faster would silently be the physics'
+    rate). ``names``: how the caller calls them (an option, a field)."""
+    for name, value in zip(names, (physics_hz, pipeline_hz)):
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+            raise InputError(f"{name} must be a finite number > 0 (Hz), got {value!r}")
+    if pipeline_hz > physics_hz:
+        raise InputError(f"{names[1]} ({pipeline_hz:g} Hz) cannot exceed {names[0]} ({physics_hz:g} Hz): "
+                         "the pipeline runs on the physics' steps")
 
 
 def check_camera(case: Case, camera: bool) -> None:
@@ -77,6 +90,7 @@ class CaseResult:
     errors: int = 0  # exceptions caught in the per-frame path (each made its frame stiff)
     watchdog_trips: int = 0
     reach_misses: list = field(default_factory=list)  # reaches that ended off their pad
+    refused_frames: int = 0  # frames whose camera input was lost, seen before or too old (stiff in Case 1)
 
 
 def case_seeds(seed: int) -> dict[str, int]:
@@ -130,7 +144,7 @@ def run_case(scenario, config: CaseConfig, model, full_classifier=None, recorder
         wall = time.perf_counter() - start
         return CaseResult(scenario.name, config.case.file_stem, records, dict(env.events),
                           list(env.world.tool_contacts), wall, env.world.t, len(env.errors), env.watchdog_trips,
-                          list(getattr(env.human, "reach_misses", [])))
+                          list(getattr(env.human, "reach_misses", [])), env.refused_frames)
     finally:
         env.close()
 

@@ -97,6 +97,7 @@ class CellEnv:
         self.n_steps = int(math.ceil(self.script.duration * cfg.physics_hz))
         self.errors: list[tuple[float, str]] = []  # (t, what went wrong), one per failed frame
         self.watchdog_trips = 0
+        self.refused_frames = 0  # frames whose camera input was lost, seen before or too old
         self._last_valid_t = 0.0
         self.world.add_pre_step_hook(self._watchdog)
 
@@ -163,8 +164,10 @@ class CellEnv:
             raise self._perception_error
         estimate: IntentionEstimate = self.recognizer.update(self._observation)
         touched = estimate.features.reduced[0] == 1.0  # gamma': a pad reads a touch (NaN: unknown)
+        input_failed = self._seen is not None and self._seen.input_failed
+        self.refused_frames += int(input_failed)
         if compliant is None:
-            compliant = arm_compliant(self.case, estimate.intentional, bool(touched))
+            compliant = arm_compliant(self.case, estimate.intentional, bool(touched), not input_failed)
         if compliant and self._watchdog_due(self.world.t, estimate.valid):
             # the watchdog would stiffen the arm before the next physics step: decide so here,
             # so the record says what the arm does (and no stiff -> compliant -> stiff flicker)

@@ -74,12 +74,17 @@ CASE_STEMS = tuple(c.file_stem for c in CASES)
 SAFETY_SWITCHES = tuple(c.switch for c in CASES)
 
 
-def arm_compliant(case: Case, intentional: bool, touched: bool) -> bool:
+def arm_compliant(case: Case, intentional: bool, touched: bool, inputs_arrived: bool = True) -> bool:
     """Whether the arm yields at this pipeline frame.
 
     ``intentional``: the smoothed classifier output says the touch is intentional;
-    ``touched``: a pad reads a touch now (False when unknown).
+    ``touched``: a pad reads a touch now (False when unknown);
+    ``inputs_arrived``: the decision's inputs came, fresh (False: a camera frame lost, seen
+    before or too old). With the safety stop on, a failed input stiffens the arm at once, whatever
+    the window still holds: the window's evidence is about the past, and a lost input is no
+    evidence about now. (A frame that arrived but in which perception found no hand or gaze only
+    counts as unintentional in the window: that happens in a third of the touch frames.)
     """
     if case.safety_stop:
-        return bool(intentional) and bool(touched)
+        return bool(intentional) and bool(touched) and bool(inputs_arrived)
     return bool(touched)

@@ -42,8 +42,8 @@ from .observation import LEFT_HAND_POI, RIGHT_HAND_POI, Observation
 from .scaling import SPEED_BASELINE_S, SPEED_EPS_S, FeatureScaling, baseline_references
 
 DEFAULT_POIS = (LEFT_HAND_POI, RIGHT_HAND_POI, "tool_tip", "screen", "workpiece")
-_HISTORY_FRAMES = 16   # frames kept for the speed baseline (0.5 s at 30 Hz)
-_SPEED_EPS_S = SPEED_EPS_S  # frame times are sums of physics steps: 0.2 s may read 0.19999999
+_HISTORY_FRAMES = 16   # frames kept for the speeds at least (more when they span under the baseline)
+_SPEED_EPS_S = SPEED_EPS_S  # differences of frame times may round: 0.2 s may read 0.19999999
 
 
 @dataclass(frozen=True)
@@ -229,8 +229,8 @@ class FeatureExtractor:
         # every (hand, sensor) distance when last measured, and when: for the hand speed
         self._pair_m = self._pair_t = None
         # the last frames' distances and (valid frames') alpha', for speeds over the baseline
-        self._dist_history: deque = deque(maxlen=_HISTORY_FRAMES)
-        self._alpha_history: deque = deque(maxlen=_HISTORY_FRAMES)
+        self._dist_history: deque = deque()
+        self._alpha_history: deque = deque()
 
     def update(self, obs: Observation) -> FrameFeatures:
         s, cfg = self.scaling, self.config
@@ -269,7 +269,7 @@ class FeatureExtractor:
         d_dot_mps = self._pair_speed(dist_m, used, d_m, t) if any_used else 0.0
         seen = np.isfinite(dist_m)
         self._pair_m[seen], self._pair_t[seen] = dist_m[seen], t
-        self._dist_history.append((t, dist_m))
+        self._remember(self._dist_history, t, dist_m)
 
         if any(a != a for a in angles):  # NaN anywhere: Python's min() would hide it
             alpha_rad = math.nan
@@ -293,11 +293,20 @@ class FeatureExtractor:
             full = self._full_vector(touched, touch_known, used, dist_m, np.array(angles), dt)
         if math.isfinite(d) and math.isfinite(alpha):
             self._prev_t, self._prev_alpha = t, alpha
-            self._alpha_history.append((t, alpha))
+            self._remember(self._alpha_history, t, alpha)
             if full is not None:
                 self._prev_d_full, self._prev_alpha_full = self._d_full, self._alpha_full
         self._last_t = t
         return FrameFeatures(t, np.array((gamma, d, d_dot, alpha, alpha_dot)), d_m, alpha_rad, full, d_dot_mps)
+
+    def _remember(self, history: deque, t: float, value) -> None:
+        """Keep the last frames for the speeds: at least ``_HISTORY_FRAMES``, and as many more as
+        the baseline needs (a count alone spans less than 0.2 s above 80 Hz, and the speeds fell
+        back to one frame's difference: the scale fitted by ``baseline_references`` no longer fit)."""
+        history.append((t, value))
+        reach = t - self.config.speed_baseline_s + _SPEED_EPS_S
+        while len(history) > _HISTORY_FRAMES and history[1][0] <= reach:
+            history.popleft()  # a newer frame is a baseline back already
 
     def _pair_speed(self, dist_m: np.ndarray, used: np.ndarray, d_m: float, t: float) -> float:
         """|rate of change| (m/s) of the distance of the (hand, sensor) pair that gives d' now,

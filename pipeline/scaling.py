@@ -26,7 +26,7 @@ from .errors import InputError
 HAND_SPEED_QUANTILE = 0.995
 # The reduced vector's speeds are taken against the newest earlier frame at least this much older
 # (pipeline.features.FeatureConfig.speed_baseline_s), and so are the gaze speeds the scale is
-# fitted on. Frame times are sums of physics steps: 0.2 s may read 0.19999999.
+# fitted on. Differences of frame times may round: 0.2 s may read 0.19999999.
 SPEED_BASELINE_S = 0.2
 SPEED_EPS_S = 1e-6
 

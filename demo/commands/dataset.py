@@ -9,9 +9,12 @@ Same arguments (except --jobs), same bytes.
 """
 from __future__ import annotations
 
+import math
 import os
 import shlex
 from pathlib import Path
+
+from pipeline.errors import InputError
 
 
 def add_arguments(parser) -> None:
@@ -30,14 +33,15 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
+    from demo.case import check_rates
     from demo.commands._checks import non_negative_int, output_file, positive
     from demo.dataset.generation import GenerationConfig, generate_dataset
 
     positive(args.episodes, "--episodes")
-    positive(args.seconds, "--seconds")
+    if not (math.isfinite(args.seconds) and args.seconds >= 1.0):
+        raise InputError(f"--seconds must be a number >= 1 (s), got {args.seconds:g}")
     positive(args.jobs, "--jobs")
-    positive(args.physics_hz, "--physics-hz")
-    positive(args.pipeline_hz, "--pipeline-hz")
+    check_rates(args.physics_hz, args.pipeline_hz, ("--physics-hz", "--pipeline-hz"))
     non_negative_int(args.seed, "--seed")
     output_file(args.out, "--out")
 

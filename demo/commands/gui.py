@@ -7,9 +7,7 @@ Keys t (safety stop), h (look away / look back), b (bump), q (quit); see
 """
 from __future__ import annotations
 
-import math
 import sys
-from pipeline.errors import InputError
 
 
 def add_arguments(parser) -> None:
@@ -27,8 +25,9 @@ def add_arguments(parser) -> None:
 def run(args) -> int:
     from demo.gui import GuiConfig, GuiUnavailable, check_display, run_gui
 
-    if not (math.isfinite(args.pipeline_hz) and args.pipeline_hz > 0):
-        raise InputError(f"--pipeline-hz must be > 0, got {args.pipeline_hz}")
+    from demo.case import CaseConfig, check_rates
+
+    check_rates(CaseConfig.physics_hz, args.pipeline_hz, ("the physics' rate", "--pipeline-hz"))
     from demo.commands._checks import non_negative_int, training_data
 
     non_negative_int(args.seed, "--seed")

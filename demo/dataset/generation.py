@@ -46,6 +46,7 @@ from pathlib import Path
 
 import numpy as np
 
+from demo.case import check_rates
 from demo.dataset.planner import EpisodeConfig, EpisodePlan, plan_episode
 from pipeline.datasets import (CSV_COLUMNS, Dataset, Sidecar, companion_path, format_number, scaling_path,
                                write_dataset)
@@ -80,12 +81,7 @@ class GenerationConfig:
             raise InputError(f"seconds must be a number >= 1 (s), got {self.seconds!r}")
         if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) or self.seed < 0:
             raise InputError(f"seed must be a whole number >= 0, got {self.seed!r}")
-        for name in ("physics_hz", "pipeline_hz"):
-            value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise InputError(f"{name} must be a number > 0 (Hz), got {value!r}")
-        if self.pipeline_hz > self.physics_hz:
-            raise InputError(f"pipeline_hz ({self.pipeline_hz}) cannot exceed physics_hz ({self.physics_hz})")
+        check_rates(self.physics_hz, self.pipeline_hz)
         object.__setattr__(self, "episode", replace(self.episode, duration_s=float(self.seconds)))
 
     def recipe(self) -> dict:

@@ -28,6 +28,7 @@ from .pose import FACE_KEYPOINTS, KeypointTruth, PoseEstimatorConfig, SimulatedP
 
 
 NO_CAMERA = "no camera (the pads alone)"
+NO_FRAME = "no camera frame delivered"
 
 
 @dataclass(frozen=True)
@@ -60,7 +61,13 @@ class PerceptionFrame:
     user: Skeleton | None = None  # the plausible skeleton picked as the user (select_user)
     camera_seq: int = -1
     capture_t: float = float("nan")
-    refused: str = ""  # why the camera frame was not used ("" when it was)
+    refused: str = ""  # why no fresh camera frame was used ("" when one was)
+
+    @property
+    def input_failed(self) -> bool:
+        """The camera's input was lost, seen before or too old (not: a robot run without a camera,
+        whose decision never reads it)."""
+        return bool(self.refused) and self.refused != NO_CAMERA
 
 
 class Perception:
@@ -115,7 +122,7 @@ class Perception:
             return PerceptionFrame(t, [], NAN2.copy(), NAN2.copy(), self.poi_pixels(), None, refused=NO_CAMERA)
         delivered = self.sensors.push("camera", self.capture(frame), t)
         if delivered is None:  # no frame: nobody seen, no gaze
-            return PerceptionFrame(t, [], NAN2.copy(), NAN2.copy(), self.poi_pixels(), None)
+            return PerceptionFrame(t, [], NAN2.copy(), NAN2.copy(), self.poi_pixels(), None, refused=NO_FRAME)
         scene: SceneCapture = delivered.value
         refused = self._refusal(delivered, t)
         if refused:  # a frame seen before or too old tells nothing about now: nobody, no gaze

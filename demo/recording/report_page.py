@@ -40,6 +40,7 @@ MEANINGS = {
     "invalid_frames": "frames perception could not use (each counts as unintentional)",
     "invalid_fraction": "share of the frames perception could not use",
     "errors": "exceptions caught in the per-frame path (each made its frame stiff)",
+    "refused_frames": "frames whose camera input was lost, seen before or too old (each stiffens the arm with the safety stop on)",
     "watchdog_trips": "times the watchdog stiffened the arm for want of a valid estimate",
     "faults": "sensor faults that acted in this scenario (one whose window starts after its end is left out)",
     "reach_misses": "reaches and grasps that ended more than 5 mm from their pad, and bumps that never touched "

@@ -99,5 +99,5 @@ def fail_safe_counts(result: CaseResult, faults) -> dict:
     # it: such a fault did not act there
     return {"faults": [f.spec for f in faults if f.acts_within(result.sim_s)], "invalid_frames": invalid,
             "invalid_fraction": invalid / len(result.records) if result.records else None,
-            "errors": result.errors, "watchdog_trips": result.watchdog_trips,
+            "errors": result.errors, "refused_frames": result.refused_frames, "watchdog_trips": result.watchdog_trips,
             "reach_misses": misses, "numbers_valid": not misses}

@@ -188,7 +188,7 @@ def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Seque
     c1 = sum(p.rows["case1"]["unsafe_follow_pushed_excess_s"] or 0.0 for p in pairs)
     c2 = sum(p.rows["case2"]["unsafe_follow_pushed_excess_s"] or 0.0 for p in pairs)
     ratio = c1 / c2 if c2 > 0 else None
-    only_c1 = [p.episode for p in pairs
+    only_c1 = [p for p in pairs
                if p.rows["case1"]["tool_workpiece_contact"] and not p.rows["case2"]["tool_workpiece_contact"]]
     distracted = [p for p in pairs if DISTRACTED_KIND in p.details["case1"].get("kinds", [])]
     hit_rates = {c: rate_ci([bool(p.rows[c]["tool_workpiece_contact"]) for p in distracted]) for c in CASE_STEMS}
@@ -201,13 +201,13 @@ def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Seque
     # paired within each (episode, fault) pair: keyed by the episode alone, a sweep of several
     # faults compared every pair with the last fault's forces
     differences = [(p, _bump_peak(p, "case1") - _bump_peak(p, "case2")) for p in bumps]
-    higher = [(p.episode, d) for p, d in differences if d > 0]
+    higher = [(p, d) for p, d in differences if d > 0]
     sustained = [(_sustained_bump_peak(p, "case1"), _sustained_bump_peak(p, "case2")) for p in bumps]
     sustained_higher = sum(1 for c1, c2 in sustained if c1 is not None and c2 is not None and c1 > c2)
     out = {
         "pushed_excess_case1_over_case2": {"value": ratio, "case1_s": c1, "case2_s": c2, "max": g["excess_ratio_max"],
                                            "met": None if ratio is None else ratio <= g["excess_ratio_max"]},
-        "workpiece_hit_case1_not_case2": {"value": len(only_c1), "episodes": only_c1, "max": 0,
+        "workpiece_hit_case1_not_case2": {"value": len(only_c1), **_where(only_c1), "max": 0,
                                           "met": None if not pairs else not only_c1},
         "workpiece_hit_rate_distracted_case1": {"value": hit_rates["case1"]["rate"], "ci95": hit_rates["case1"]["ci95"],
                                                 "case2_value": hit_rates["case2"]["rate"],
@@ -230,7 +230,7 @@ def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Seque
                              "max": 0, "met": None if not (pairs or crashed_pairs) else not (crashed or crashed_pairs)},
         "bump_peak_force_case1_above_case2": {"value": len(higher), "bump_episodes": len(bumps),
                                               "largest_excess_n": max((d for _, d in higher), default=None),
-                                              "episodes": [e for e, _ in higher], "max": 0,
+                                              **_where([p for p, _ in higher]), "max": 0,
                                               "sustained_20ms_value": sustained_higher,
                                               # how much higher, paired: Case 1's minus Case 2's peak
                                               "mean_difference_n": mean_ci([d for _, d in differences]),
@@ -250,6 +250,13 @@ def goals(pairs: Sequence[Pair], throughput: float | None = None, nominal: Seque
         out["throughput_pairs_per_min"] = {"value": throughput, "min": g["throughput_min_pairs_per_min"],
                                            "met": throughput >= g["throughput_min_pairs_per_min"]}
     return out
+
+
+def _where(pairs: Sequence[Pair]) -> dict:
+    """Which pairs a goal's count is of: each episode once, and each (episode, fault) pair (in a
+    sweep of several faults an episode runs once per fault)."""
+    return {"episodes": sorted({p.episode for p in pairs}),
+            "pairs": [{"episode": p.episode, "fault": p.fault} for p in pairs]}
 
 
 def build_summary(pairs: Sequence[Pair], faults: Sequence[str], settings: dict, throughput: float | None,
@@ -278,7 +285,7 @@ def goal_lines(summary: dict) -> list[str]:
     lines = []
     for name, goal in summary["goals"].items():
         met = {True: "met", False: "NOT met", None: "n/a"}[goal["met"]]
-        shown = {k: v for k, v in goal.items() if k not in ("met", "episodes", "rows")}
+        shown = {k: v for k, v in goal.items() if k not in ("met", "episodes", "pairs", "rows")}
         text = ", ".join(f"{k} {format_figure(v)}" for k, v in shown.items())
         lines.append(f"  {name}: {met} ({text})")
     return lines

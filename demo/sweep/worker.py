@@ -76,7 +76,7 @@ def run_case(task: PairTask, case: Case, model) -> tuple[dict, dict]:
             truth = Truth.from_script(env.script, env.duration)
             m = case_metrics(records, truth, end_s=env.world.t)
             contact = bool(env.world.tool_contacts)
-            errors, trips = len(env.errors), env.watchdog_trips
+            errors, trips, refused = len(env.errors), env.watchdog_trips, env.refused_frames
             peaks, bump_peaks = dict(hook.peaks), dict(hook.bump_peaks)
             sustained, sustained_bump = dict(hook.sustained_peaks), dict(hook.sustained_bump_peaks)
     peak_n, region, ratio = peak_summary(peaks)
@@ -102,7 +102,8 @@ def run_case(task: PairTask, case: Case, model) -> tuple[dict, dict]:
         "sustained_peak_force_by_region_n": rounded_peaks(sustained),
         "sustained_max_ratio_iso": round(max_iso_ratio(sustained), 6),
         "sustained_bump_peak_force_n": round(peak_summary(sustained_bump)[0], 6),
-        "script_warnings": len(caught), "watchdog_trips": trips, "frames": len(records),
+        "script_warnings": len(caught), "watchdog_trips": trips, "refused_frames": refused,
+        "frames": len(records),
         "wall_s": round(time.perf_counter() - start, 3), "cpu_s": round(time.process_time() - cpu_start, 3),
     }
     return row, details

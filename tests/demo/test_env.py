@@ -157,3 +157,14 @@ def test_video_frames_are_one_over_fps_apart_whatever_the_physics_rate():
         times = np.array(video.times)
         assert len(times) in (90, 91)  # 3 s at 30 fps (the last one at the end, when it falls on a step)
         assert np.abs(times - np.arange(len(times)) / 30.0).max() <= 0.5 / physics_hz + 1e-9
+
+
+@pytest.mark.parametrize("rates, message", [
+    (dict(physics_hz=250.0, pipeline_hz=2000.0), "CaseConfig.pipeline_hz (2000 Hz) cannot exceed CaseConfig.physics_hz"),
+    (dict(pipeline_hz=math.inf), "CaseConfig.pipeline_hz must be a finite number > 0"),
+    (dict(physics_hz=0.0), "CaseConfig.physics_hz must be a finite number > 0"),
+])
+def test_a_case_refuses_rates_it_cannot_run(rates, message):
+    # a pipeline faster than the physics ran at the physics' rate without a word
+    with pytest.raises(ValueError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        CaseConfig(video=None, progress=False, **rates)

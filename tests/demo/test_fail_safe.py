@@ -140,10 +140,11 @@ def test_the_watchdog_stiffens_an_arm_left_compliant_without_a_fresh_estimate():
 
 
 def test_a_frame_the_watchdog_would_stiffen_is_recorded_stiff():
-    """A frozen camera while guiding, with a classifier that trusts every touch: the smoothing
-    window's tail would keep the arm compliant for 0.5 s, the watchdog stiffens it after 0.25 s
-    (2.5 periods at 10 Hz). frames.csv must say what the arm did: stiff, not compliant."""
-    config = dict(faults=(parse_fault("camera_freeze@2.5-3.5"),))
+    """The gaze lost while guiding (frames arrive, none can be classified), with a classifier that
+    trusts every touch: the smoothing window's tail would keep the arm compliant for 0.5 s, the
+    watchdog stiffens it after 0.25 s (2.5 periods at 10 Hz). frames.csv must say what the arm
+    did: stiff, not compliant."""
+    config = dict(faults=(parse_fault("gaze_loss@2.5-3.5"),))
     with env_with(AlwaysIntentional(), **config) as env:
         budget = env.config.watchdog_budget_s
         records, modes = [], []
@@ -164,6 +165,28 @@ def test_a_frame_the_watchdog_would_stiffen_is_recorded_stiff():
     assert any(r.intentional and r.gamma == 1.0 for r in frozen)  # the window alone would have yielded
     assert trips >= sum(r.intentional and r.gamma == 1.0 for r in overdue)  # each counted
     assert all(mode == "stiff" for mode, r in zip(modes, records) if r in overdue)
+
+
+@pytest.mark.parametrize("fault", ["camera_freeze@2.5-3.5", "camera_drop@2.5-3.5", "camera_delay:0.5@2.5-3.5"])
+def test_a_camera_input_that_failed_stiffens_the_arm_at_once(fault):
+    """Lost, seen before or too old: no evidence about now. The window, full of intentional
+    frames, would have kept the arm compliant for two more frames; each such frame is stiff in
+    Case 1 and counted, and Case 2 (the pads alone) follows the touch as before."""
+    results = {}
+    for case in (Case.SAFETY_ON, Case.SAFETY_OFF):
+        with env_with(AlwaysIntentional(), case=case, faults=(parse_fault(fault),)) as env:
+            records = frames(env)
+            results[case] = records, env.refused_frames
+    records, refused = results[Case.SAFETY_ON]
+    failed = [r for r in records if 2.5 <= r.t < 3.5 and r.problem.startswith("camera frame")
+              or r.problem == "no camera frame delivered"]
+    assert failed and refused == len(failed)
+    assert all(r.stiffness == "stiff" for r in failed)
+    assert any(r.intentional and r.gamma == 1.0 for r in failed)  # the window alone would have yielded
+    before = [r for r in records if 2.0 <= r.t < 2.5]
+    assert before and all(r.stiffness == "compliant" for r in before)  # guiding, until the fault
+    records, refused = results[Case.SAFETY_OFF]
+    assert refused > 0 and all(r.stiffness == "compliant" for r in records if 2.5 <= r.t < 3.5 and r.gamma == 1.0)
 
 
 def test_a_frozen_camera_during_the_distraction_does_not_defeat_the_stop(tmp_path):
@@ -215,7 +238,7 @@ def test_a_fault_window_after_a_scenarios_end_is_not_listed_as_acting_there():
 
     from demo.runs.cases import fail_safe_counts
 
-    result = SimpleNamespace(records=[], sim_s=5.0, errors=0, watchdog_trips=0, reach_misses=())
+    result = SimpleNamespace(records=[], sim_s=5.0, errors=0, watchdog_trips=0, reach_misses=(), refused_frames=0)
     faults = [parse_fault(f) for f in ("camera_freeze@6-7", "gaze_loss@4-9", "camera_drop")]
     counts = fail_safe_counts(result, faults)
     assert counts["faults"] == ["gaze_loss@4-9", "camera_drop"]

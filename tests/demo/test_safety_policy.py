@@ -16,6 +16,14 @@ def test_case2_is_compliant_exactly_while_touched(intentional):
     assert arm_compliant(Case.SAFETY_OFF, intentional, False) is False  # no touch: stiff
 
 
+@pytest.mark.parametrize("intentional", [True, False])
+@pytest.mark.parametrize("touched", [True, False])
+def test_a_failed_input_stiffens_case1_whatever_the_window_says(intentional, touched):
+    assert arm_compliant(Case.SAFETY_ON, intentional, touched, inputs_arrived=False) is False
+    # Case 2 decides on the pads alone: a camera input it never reads changes nothing
+    assert arm_compliant(Case.SAFETY_OFF, intentional, touched, inputs_arrived=False) is touched
+
+
 def test_one_type_names_the_case_everywhere():
     assert CASE_STEMS == ("case1", "case2") and SAFETY_SWITCHES == ("on", "off")
     for case in CASES:

@@ -247,6 +247,22 @@ def test_offline_scaling_gives_what_the_extractor_gives():
     np.testing.assert_array_equal(offline, np.array([f.reduced for f in online]))
 
 
+@pytest.mark.parametrize("hz, baseline_s", [(100.0, 0.2), (30.0, 1.0)])
+def test_speeds_span_the_baseline_at_any_rate(hz, baseline_s):
+    # 16 frames of history span under the baseline here: the gaze speed fell back to one frame's
+    # difference (280 of 300 frames differed from the offline scaling at 100 Hz)
+    rng = np.random.default_rng(5)
+    observations = [frame(k / hz, [0], gaze=(200.0, 100.0 + 40 * math.sin(k / 7) + rng.normal(0, 3)))
+                    for k in range(120)]
+    extractor = FeatureExtractor(SCALING, FeatureConfig(speed_baseline_s=baseline_s))
+    online = [extractor.update(o) for o in observations]
+    offline = reduced_from_raw([f.t for f in online], [f.gamma for f in online], [f.d_m for f in online],
+                               [f.alpha_rad for f in online], SCALING, [f.d_dot_mps for f in online],
+                               speed_baseline_s=baseline_s)
+    np.testing.assert_array_equal(offline, np.array([f.reduced for f in online]))
+    assert len(extractor._alpha_history) <= baseline_s * hz + 2  # the history stays bounded
+
+
 def test_scaling_fit_save_load(tmp_path):
     inf = math.inf
     # Speeds only between frames that both have a value: |0.3 - 0.5| / 0.5 and |0.4 - 0.2| / 0.5.

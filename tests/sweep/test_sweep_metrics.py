@@ -258,6 +258,11 @@ def test_the_bump_goal_pairs_the_cases_of_each_fault_not_of_each_episode():
     g = goals([first, second], throughput=None, nominal=None)["bump_peak_force_case1_above_case2"]
     assert g["value"] == 1 and g["bump_episodes"] == 2 and g["largest_excess_n"] == pytest.approx(5.0)
     assert g["mean_difference_n"]["mean"] == pytest.approx((5.0 - 20.0) / 2)
+    third = replace(_pair(3, {"peak_force_n": 70.0}, {"peak_force_n": 50.0}, kinds=("bump",)), fault="camera_drop")
+    g = goals([first, second, third], throughput=None, nominal=None)["bump_peak_force_case1_above_case2"]
+    # an episode is named once; the pairs say which fault each higher push ran under
+    assert g["episodes"] == [3]
+    assert g["pairs"] == [{"episode": 3, "fault": "none"}, {"episode": 3, "fault": "camera_drop"}]
 
 
 def test_goal_figures_print_rounded_whatever_their_nesting():
