@@ -34,12 +34,10 @@ import numpy as np
 
 from demo.case import CaseConfig, build_record, case_seeds, check_camera
 from demo.safety import Case, arm_compliant
-from pipeline.features import FrameFeatures
 from pipeline.runtime import IntentionEstimate, IntentionRecognizer
 from pipeline.smoothing import MovingWindowSmoother
 
 log = logging.getLogger(__name__)
-NAN5 = np.full(5, np.nan)
 
 
 class CellEnv:
@@ -162,7 +160,8 @@ class CellEnv:
     def _decide(self, compliant: bool | None):
         if self._perception_error is not None:
             raise self._perception_error
-        estimate: IntentionEstimate = self.recognizer.update(self._observation)
+        # raised here, counted and logged by the caller's handler (_failed_frame)
+        estimate: IntentionEstimate = self.recognizer.update(self._observation, fail_safe=False)
         touched = estimate.features.reduced[0] == 1.0  # gamma': a pad reads a touch (NaN: unknown)
         input_failed = self._seen is not None and self._seen.input_failed
         self.refused_frames += int(input_failed)
@@ -198,10 +197,7 @@ class CellEnv:
         problem = f"error: {type(exc).__name__}: {exc}"
         self.errors.append((t, problem))
         log.warning("t = %.2f s: %s; the frame counts as unintentional and the arm is stiff", t, problem)
-        smoother = self.recognizer.smoother
-        smoothed = smoother.update(t, 0) if smoother.last_t is None or t > smoother.last_t else None
-        estimate = IntentionEstimate(t, FrameFeatures(t, NAN5.copy(), math.nan, math.nan), 0,
-                                     smoothed.mean if smoothed else 0.0, False, False)
+        estimate = self.recognizer.refuse(t, problem)
         ee = world.pois.position("tool_tip")
         self._previous_ee = None
         record = build_record(t, estimate, math.nan, None, False, self.case, ground_truth=bool(self.human.intent(t)),

@@ -18,6 +18,8 @@ from __future__ import annotations
 
 from enum import Enum
 
+from pipeline import decision
+
 
 class Case(Enum):
     SAFETY_ON = "case1"
@@ -75,16 +77,6 @@ SAFETY_SWITCHES = tuple(c.switch for c in CASES)
 
 
 def arm_compliant(case: Case, intentional: bool, touched: bool, inputs_arrived: bool = True) -> bool:
-    """Whether the arm yields at this pipeline frame.
-
-    ``intentional``: the smoothed classifier output says the touch is intentional;
-    ``touched``: a pad reads a touch now (False when unknown);
-    ``inputs_arrived``: the decision's inputs came, fresh (False: a camera frame lost, seen
-    before or too old). With the safety stop on, a failed input stiffens the arm at once, whatever
-    the window still holds: the window's evidence is about the past, and a lost input is no
-    evidence about now. (A frame that arrived but in which perception found no hand or gaze only
-    counts as unintentional in the window: that happens in a third of the touch frames.)
-    """
-    if case.safety_stop:
-        return bool(intentional) and bool(touched) and bool(inputs_arrived)
-    return bool(touched)
+    """Whether the arm yields at this pipeline frame, in this case: the rule of
+    :func:`pipeline.decision.arm_compliant` (touched, intentional, inputs arrived)."""
+    return decision.arm_compliant(case.safety_stop, intentional, touched, inputs_arrived)

@@ -15,6 +15,10 @@ NAN2 = np.full(2, np.nan)
 # it a head pixel of 1e300 put every point of interest in one direction, an angle of 0 to each:
 # "looking at the task" on a valid frame.
 MAX_PIXEL_ABS = 1e5
+# Time stamps are seconds: from any start, or since 1970 (1.7e9 s). A stamp beyond 1e10 s (the year
+# 2286) is in another unit, most likely a recording's nanoseconds (1.7e18), where a 1 s window
+# would hold one frame: refused, not reinterpreted.
+MAX_TIME_S = 1e10
 
 # Names of the two points of interest that are the user's own hands (their gaze angles are gated).
 LEFT_HAND_POI = "left_hand"
@@ -55,6 +59,9 @@ class Observation:
     def __post_init__(self) -> None:
         if not math.isfinite(_number("Observation.t", self.t)):
             raise ValueError(f"Observation.t must be a finite time stamp (s), got {self.t!r}")
+        if abs(float(self.t)) > MAX_TIME_S:
+            raise ValueError(f"Observation.t must be in seconds, got {self.t!r} (beyond {MAX_TIME_S:g} s: "
+                             "nanoseconds? divide by 1e9)")
         object.__setattr__(self, "t", float(self.t))
         touch = _array("Observation.touch", self.touch).reshape(-1)
         sensors = _array("Observation.sensor_positions", self.sensor_positions)

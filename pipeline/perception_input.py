@@ -31,15 +31,17 @@ def build_observation(
     gaze_px=NAN2,
     poi_px: Mapping[str, np.ndarray] | None = None,
     check: SkeletonCheck | None = None,
+    image_size_px: tuple[float, float] | None = None,
 ) -> Observation:
     """One pipeline frame, the user picked among ``skeletons`` by :func:`select_user`.
 
     ``poi_px`` holds the scene's points of interest (tool, screen, ...); the hand POIs
     ``left_hand`` / ``right_hand`` are added from the user's wrist pixels (NaN when a wrist is
     not detected or there is no plausible skeleton, and then the 3D hand is NaN too).
+    ``image_size_px``: the camera image's (width, height), if known: a head outside it is unknown.
     """
     return observation_for_user(t, touch, sensor_positions, select_user(skeletons, check), head_px, gaze_px,
-                                poi_px)
+                                poi_px, image_size_px)
 
 
 def observation_for_user(

@@ -165,8 +165,9 @@ def reproduce_tables(
     rows: list[TableRow] = []
     correct: dict[tuple[str, int], np.ndarray] = {}
     notes = []
+    loaded = {index: load_shuffled(path) for index, path in files.items()}  # every file read before any fit
     for index, path in files.items():
-        X, y, groups = load_shuffled(path)
+        X, y, groups = loaded[index]
         folds = "shuffled"
         if grouped:
             if groups is None:

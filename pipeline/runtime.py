@@ -2,10 +2,15 @@
 
 One call per pipeline frame (the paper's about 4 Hz, 4-10 Hz in the simulation). A frame whose
 classifier inputs are not all finite (a perception failure) is not classified: its raw output
-is 0 and it counts as unintentional in the smoothing window.
+is 0 and it counts as unintentional in the smoothing window; ``problem`` says which input was
+unknown. A frame that cannot be judged at all (an observation that is not one, a time stamp
+not after the last, a sensor count that changed, a classifier that raised) is refused: raw 0,
+*intentional False*, the reason in ``problem``, and the recognizer's state as it was. Whether the
+arm yields is :func:`pipeline.decision.arm_compliant`'s rule on top (a touch now, inputs fresh).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -22,10 +27,15 @@ if TYPE_CHECKING:  # model files need scikit-learn (1-1.5 s to import): only whe
     from .model_io import TrainedModel
 
 
+REDUCED_NAMES = ("touch", "hand distance", "hand speed", "gaze angle", "gaze speed")
+NAN5 = np.full(5, np.nan)
+
+
 @dataclass(frozen=True, slots=True)
 class IntentionEstimate:
     """One frame's decision. ``raw``: the classifier's 0/1 (0 when not ``valid``); ``smoothed``:
-    the mean of ``raw`` over the window; ``intentional``: ``smoothed > threshold`` (strictly)."""
+    the mean of ``raw`` over the window; ``intentional``: ``smoothed > threshold`` (strictly;
+    False on a refused frame); ``problem``: why the frame was not classified ("" when it was)."""
 
     t: float
     features: FrameFeatures
@@ -33,6 +43,7 @@ class IntentionEstimate:
     smoothed: float
     intentional: bool
     valid: bool
+    problem: str = ""
 
 
 class IntentionRecognizer:
@@ -80,7 +91,32 @@ class IntentionRecognizer:
         self.extractor.reset()
         self.smoother.reset()
 
-    def update(self, obs: Observation) -> IntentionEstimate:
+    def update(self, obs: Observation, *, fail_safe: bool = True) -> IntentionEstimate:
+        """This frame's estimate. ``fail_safe=False`` raises what a bad frame raised instead of
+        refusing it (for a caller that counts and logs the exceptions itself, as ``demo.env``)."""
+        if not fail_safe:
+            return self._update(obs)
+        try:
+            return self._update(obs)
+        except Exception as exc:  # noqa: BLE001 -- a frame that cannot be judged is unintentional
+            return self.refuse(getattr(obs, "t", math.nan), f"error: {type(exc).__name__}: {exc}")
+
+    def refuse(self, t, problem: str) -> IntentionEstimate:
+        """A frame that could not be judged: raw 0, not intentional, no features; the window counts
+        it as 0 when its time stamp is after the last one (a repeated or backward stamp adds no
+        frame: it tells nothing new)."""
+        try:
+            t = float(t)
+        except (TypeError, ValueError, OverflowError):
+            t = math.nan
+        smoother, mean = self.smoother, 0.0
+        if math.isfinite(t) and (smoother.last_t is None or t > smoother.last_t):
+            mean = smoother.update(t, 0).mean
+        return IntentionEstimate(t, FrameFeatures(t, NAN5.copy(), math.nan, math.nan), 0, mean, False, False, problem)
+
+    def _update(self, obs: Observation) -> IntentionEstimate:
+        if not isinstance(obs, Observation):
+            raise TypeError(f"IntentionRecognizer.update takes a pipeline.observation.Observation, got {type(obs).__name__}")
         features = self.extractor.update(obs)
         x = features.reduced[self._inputs]
         # A model with the touch sensors needs the whole frame, whatever columns it reads: a TS+GA
@@ -89,4 +125,13 @@ class IntentionRecognizer:
         valid = features.valid if self.feature_set.gating else bool(np.isfinite(x).all())
         raw = int(self._predict_one(x)) if valid else 0
         smoothed = self.smoother.update(features.t, raw)
-        return IntentionEstimate(features.t, features, raw, smoothed.mean, smoothed.intentional, valid)
+        problem = "" if valid else unknown_inputs(features.reduced if self.feature_set.gating else x,
+                                                  REDUCED_NAMES if self.feature_set.gating else
+                                                  tuple(REDUCED_NAMES[i] for i in self._inputs))
+        return IntentionEstimate(features.t, features, raw, smoothed.mean, smoothed.intentional, valid, problem)
+
+
+def unknown_inputs(values, names) -> str:
+    """Which of the classifier's inputs a frame lacked, in words."""
+    missing = [n for n, v in zip(names, values) if not math.isfinite(float(v))]
+    return "not classified: " + ", ".join(missing) + " unknown" if missing else ""

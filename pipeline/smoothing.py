@@ -21,8 +21,11 @@ import statistics
 from collections import deque
 from dataclasses import dataclass
 
-# Frames exactly one window old are out; this absorbs time-stamp rounding (e.g. 0.1 s steps).
+# Frames exactly one window old are out; this absorbs time-stamp rounding (e.g. 0.1 s steps),
+# and with stamps in seconds since 1970 (1.6e9 s, where a double resolves 2.4e-7 s) the rounding
+# of the stamps themselves: a few units in their last place.
 _TIME_TOLERANCE_S = 1e-9
+_TIME_TOLERANCE_ULPS = 8
 # The pipeline's rate is the median of this many recent frame intervals: a gap does not move it,
 # a lasting change of rate does within a few seconds.
 _RATE_INTERVALS = 16
@@ -83,7 +86,7 @@ class MovingWindowSmoother:
         value = 1 if _is_one(raw) else 0
         self._frames.append((t, value))
         self._ones += value
-        oldest_allowed = t - self.config.window_s + _TIME_TOLERANCE_S
+        oldest_allowed = t - self.config.window_s + max(_TIME_TOLERANCE_S, _TIME_TOLERANCE_ULPS * math.ulp(t))
         while self._frames[0][0] < oldest_allowed:
             self._ones -= self._frames.popleft()[1]
         mean = self._ones / self._denominator()
@@ -96,8 +99,9 @@ class MovingWindowSmoother:
         if not self._intervals:
             return math.inf  # no rate known yet: the whole window is missing history
         period_s = statistics.median(self._intervals)
-        # frames at t, t - p, t - 2p, ... inside (t - w, t]
-        return max(n, math.ceil(self.config.window_s / period_s - 1e-6))
+        # frames at t, t - p, t - 2p, ... inside (t - w, t]; the slack absorbs the rounding of
+        # stamps since 1970 (10 frames a second read 1 s / 0.0999998 s = 10.00002 there)
+        return max(n, math.ceil(self.config.window_s / period_s - 1e-4))
 
 
 def _is_one(raw) -> bool:

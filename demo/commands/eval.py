@@ -22,7 +22,9 @@ def add_arguments(parser) -> None:
     parser.add_argument("--model", default="knn11", metavar="{svm,nn,knn11,knn51} or FILE",
                         help="the classifier to train (default knn11), or a model file written by "
                         "`phri-demo train` to evaluate on --test as it is")
-    parser.add_argument("--features", default="all", help="feature set, e.g. TS+HP+GA+GS (default: all five)")
+    parser.add_argument("--features", default=None,
+                        help="feature set, e.g. TS+HP+GA+GS (default: all five; with --model FILE, the "
+                             "model's own, and a different one is refused)")
     parser.add_argument("--grouped", action="store_true",
                         help="cross-validation folds grouped by episode (from the training data's sidecar)")
     parser.add_argument("--json", type=Path, default=None, help="also write the result as JSON")
@@ -40,7 +42,7 @@ def run(args) -> int:
 
     if args.json is not None:
         output_file(args.json, "--json")
-    features = FeatureSet.parse(args.features)
+    features = FeatureSet.parse(args.features if args.features is not None else "all")
     if args.model not in MODEL_NAMES:
         return _eval_model_file(args)
     if args.train is None:
@@ -82,7 +84,7 @@ def _eval_model_file(args) -> int:
         raise InputError(f"--model {args.model}: a model file is already trained: give --test and no "
                          "--train or --grouped (models: svm, nn, knn11, knn51)")
     path = input_file(args.model, "--model")
-    model = load_model(path)
+    model = load_model(path, args.features)  # a --features other than the model's is refused, not ignored
     test = read_dataset(dataset_file(args.test, "--test"), sidecar=False)
     pred = model.classifier.predict(model.feature_set.select(test.X))
     counts = confusion(test.y, pred)

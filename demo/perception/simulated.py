@@ -19,6 +19,8 @@ import numpy as np
 
 from demo.sensors import Reading, SensorSuite
 from demo.sensors.payloads import GazeEstimate, PadValues, SceneCapture
+from pipeline.freshness import FreshnessCheck
+from pipeline.freshness import stale as older_than
 from pipeline.observation import NAN2, Observation
 from pipeline.perception_input import observation_for_user, select_user
 from pipeline.skeleton import Skeleton
@@ -92,8 +94,8 @@ class Perception:
         self.pose = SimulatedPoseEstimator(camera, avatar.body_id, self.config.pose, self.rng)
         self.gaze = SimulatedGazeEstimator(camera, self.config.gaze, self.gaze_rng)
         self._camera_seq = 0
-        self._last_used_seq = 0
         self._pad_seq = 0
+        self.camera_check = FreshnessCheck("camera frame", self.config.camera_max_age_s)
         period = world.skin.config.period_s
         self.pad_max_age_s = self.config.pad_max_age_s if self.config.pad_max_age_s is not None else 2 * period
         self.pads_problem = ""  # why the last pad reading was (partly) not used
@@ -124,11 +126,11 @@ class Perception:
         if delivered is None:  # no frame: nobody seen, no gaze
             return PerceptionFrame(t, [], NAN2.copy(), NAN2.copy(), self.poi_pixels(), None, refused=NO_FRAME)
         scene: SceneCapture = delivered.value
-        refused = self._refusal(delivered, t)
+        refused = self.camera_check.refusal(delivered.seq, delivered.capture_t, t)
         if refused:  # a frame seen before or too old tells nothing about now: nobody, no gaze
             return PerceptionFrame(t, [], NAN2.copy(), NAN2.copy(), self.poi_pixels(), None, scene.frame,
                                    camera_seq=delivered.seq, capture_t=delivered.capture_t, refused=refused)
-        self._last_used_seq = delivered.seq
+        self.camera_check.used(delivered.seq)
         truth = self.pose.truth(scene.frame, scene.keypoints_world)
         pose = self.sensors.push("pose", Reading("pose", delivered.seq, delivered.capture_t,
                                                  self.pose.detect(scene.frame, truth)), t)
@@ -144,14 +146,6 @@ class Perception:
         return PerceptionFrame(t, skeletons, head_px, gaze_px, self.poi_pixels(), truth, scene.frame,
                                user=select_user(skeletons), camera_seq=delivered.seq,
                                capture_t=delivered.capture_t)
-
-    def _refusal(self, reading: Reading, t: float) -> str:
-        if reading.seq <= self._last_used_seq:
-            return f"camera frame {reading.seq} seen before"
-        age = t - reading.capture_t
-        if not age <= self.config.camera_max_age_s:
-            return f"camera frame {age:.2f} s old"
-        return ""
 
     def read_pads(self) -> Reading | None:
         """The pads' held values through the pad chain (None: the reading was lost)."""
@@ -170,7 +164,7 @@ class Perception:
         if pads is None:
             self.pads_problem = "no pad reading"
             return np.full(n, np.nan)
-        stale = ~(self.world.t - pads.value.capture_t <= self.pad_max_age_s)
+        stale = older_than(pads.value.capture_t, self.world.t, self.pad_max_age_s)
         self.pads_problem = f"{int(stale.sum())} pads older than {self.pad_max_age_s:.2f} s" if stale.any() else ""
         return np.where(stale, np.nan, pads.value.values)
 

@@ -133,3 +133,29 @@ def test_table_with_grouped_folds_where_sidecars_give_episodes(tmp_path):
     assert len(result.rows) == 14
     assert all(r.folds == "grouped" and "not the paper's protocol" in r.reason for r in result.rows)
     assert len(result.mcnemar_models) == 1 and len(result.mcnemar_feature_sets) == 21
+
+
+def test_table_reads_every_file_before_fitting_any_model(tmp_path):
+    # a bad row in the last file was found after every model had been fitted on the first six
+    from pipeline.errors import InputError
+    from pipeline.reproduction import reproduce_tables
+
+    for i in range(1, 8):
+        synthetic_file(tmp_path / f"{i}-synthetic.csv", seed=i)
+    last = tmp_path / "7-synthetic.csv"
+    lines = last.read_text().splitlines()
+    lines[4] = "0,1,1,x,0,0"
+    last.write_text("\n".join(lines) + "\n")
+    fitted = []
+    with pytest.raises(InputError, match="7-synthetic.csv, line 5"):
+        reproduce_tables(tmp_path, models=("svm",), progress=fitted.append)
+    assert fitted == []
+
+
+def test_eval_of_a_model_file_refuses_other_features_rather_than_ignoring_them(tmp_path, capsys):
+    data = tmp_path / "d.csv"
+    synthetic_file(data, seed=3)
+    assert cli.main(["train", "--data", str(data), "--features", "TS+HP+GA+GS", "--out", str(tmp_path / "m.json")]) == 0
+    assert cli.main(["eval", "--model", str(tmp_path / "m.json"), "--test", str(data), "--features", "all"]) == 2
+    assert "trained on feature set TS+HP+GA+GS" in capsys.readouterr().err
+    assert cli.main(["eval", "--model", str(tmp_path / "m.json"), "--test", str(data)]) == 0

@@ -143,3 +143,78 @@ def test_bad_fields_are_named_at_construction():
     assert Observation(0.0, [], []).touch.size == 0  # no pads at all: shapes (0,) and (0, 3)
     with pytest.raises(ValueError, match="predict_one"):
         IntentionRecognizer(None)
+
+
+class Crashing:
+    def __init__(self):
+        self.crash = False
+
+    def predict_one(self, x):
+        if self.crash:
+            raise RuntimeError("model file corrupted")
+        return 1
+
+
+def warmed(rec, n=8):
+    """Eight intentional frames at 4 Hz: the window is full of 1s (a lost frame would not empty it)."""
+    out = [rec.update(observation(0.25 * i)) for i in range(n)]
+    assert out[-1].intentional and out[-1].smoothed == 1.0
+    return 0.25 * (n - 1)
+
+
+@pytest.mark.parametrize("bad", ["repeated t", "backward t", "nan t", "pads changed", "poi missing",
+                                 "not an observation", "nanoseconds", "classifier raises"])
+def test_a_frame_that_cannot_be_judged_is_refused_not_intentional_and_the_stream_goes_on(bad):
+    """A real recording's troubles, through the public API: the recognizer never raises on them,
+    says why, calls the frame unintentional whatever the window holds, and keeps its state."""
+    crashing = Crashing()
+    rec = IntentionRecognizer(crashing, "all", None)
+    t = warmed(rec)
+    frames = {
+        "repeated t": lambda: observation(t),
+        "backward t": lambda: observation(t - 0.5),
+        "nan t": lambda: object.__new__(Observation),  # built without its checks: no fields at all
+        "pads changed": lambda: Observation(t + 0.25, np.ones(3), np.zeros((3, 3)), TOUCHING, ELSEWHERE,
+                                            HEAD, AT_TOOL, POIS),
+        "poi missing": lambda: Observation(t + 0.25, np.array((1.0, 0.0)), SENSORS, TOUCHING, ELSEWHERE, HEAD,
+                                           AT_TOOL, {k: v for k, v in POIS.items() if k != "screen"}),
+        "not an observation": lambda: {"t": t + 0.25},
+        "nanoseconds": lambda: None,
+        "classifier raises": lambda: observation(t + 0.25),
+    }
+    if bad == "nanoseconds":  # a recording's %time fed as it is: refused as it is built
+        with pytest.raises(ValueError, match="must be in seconds.*nanoseconds"):
+            observation(1.6262042815e18)
+        return
+    crashing.crash = bad == "classifier raises"
+    estimate = rec.update(frames[bad]())
+    assert not estimate.intentional and not estimate.valid and estimate.raw == 0
+    assert estimate.problem.startswith("error: ")
+    crashing.crash = False
+    after = rec.update(observation(t + 0.5))  # the stream goes on from where it was
+    assert after.valid and after.raw == 1
+
+
+def test_a_frame_perception_could_not_use_says_which_input_was_unknown():
+    rec = recognizer()
+    warmed(rec)
+    lost = rec.update(observation(2.0, left=np.full(3, np.nan)))
+    assert not lost.valid and lost.problem == "not classified: hand distance, hand speed unknown"
+    no_gaze = rec.update(observation(2.25, gaze=(np.nan, np.nan)))
+    assert no_gaze.problem == "not classified: gaze angle, gaze speed unknown"
+    assert rec.update(observation(2.5)).problem == ""
+
+
+def test_strict_mode_raises_for_a_caller_that_counts_errors_itself():
+    rec = recognizer()
+    rec.update(observation(0.0))
+    with pytest.raises(ValueError, match="must increase"):
+        rec.update(observation(0.0), fail_safe=False)
+
+
+def test_build_observation_knows_the_image_size_too():
+    from pipeline.perception_input import build_observation
+
+    obs = build_observation(0.0, np.array((1.0, 0.0)), SENSORS, [], head_px=(1000.0, 100.0), gaze_px=AT_TOOL,
+                            poi_px=POIS, image_size_px=(640, 480))
+    assert np.isnan(obs.head_px).all()  # outside a 640 x 480 image: no measurement

@@ -96,3 +96,18 @@ def test_series_and_config_are_checked():
         smooth_series([0.0, 0.25, 0.5], [1, 1])
     with pytest.raises(ValueError, match="window_s must be a number"):
         SmoothingConfig(window_s="1")
+
+
+@pytest.mark.parametrize("t0", [0.0, 1626204281.5])
+def test_the_window_is_the_same_with_stamps_since_1970(t0):
+    # at 1.6e9 s a double resolves 2.4e-7 s: the frame exactly 1 s old stayed in the window,
+    # and two unintentional frames after eight intentional ones at 4 Hz still said intentional
+    from pipeline.smoothing import MovingWindowSmoother
+
+    smoother = MovingWindowSmoother()
+    out = [smoother.update(t0 + 0.25 * i, raw) for i, raw in enumerate([1] * 8 + [0, 0, 0])]
+    assert [round(o.mean, 6) for o in out[-3:]] == [0.75, 0.5, 0.25]
+    assert not out[-2].intentional
+    ten_hz = MovingWindowSmoother()
+    means = [ten_hz.update(t0 + 0.1 * i, 1 if i < 20 else 0).mean for i in range(21)]
+    assert means[-1] == pytest.approx(0.9)  # 10 frames in (t - 1 s, t], not 11

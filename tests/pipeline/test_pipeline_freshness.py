@@ -1,0 +1,38 @@
+"""Inputs with identity and age, checked in the robot-agnostic pipeline (a real robot's sensor
+layer uses the same checks as the simulation's perception)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from pipeline.decision import arm_compliant
+from pipeline.freshness import FreshnessCheck, stale
+
+
+def test_a_frame_seen_before_or_too_old_is_refused_with_the_reason():
+    check = FreshnessCheck("camera frame", max_age_s=0.5)
+    assert check.refusal(1, capture_t=10.0, now=10.1) == ""
+    check.used(1)
+    assert check.refusal(1, capture_t=10.0, now=10.35) == "camera frame 1 seen before"  # frozen driver
+    assert check.refusal(2, capture_t=10.0, now=10.75) == "camera frame 0.75 s old"  # a late queue
+    assert check.refusal(2, capture_t=math.nan, now=10.75).endswith("nan s old")  # no stamp: refused
+    assert check.refusal(3, capture_t=10.7, now=10.75) == ""
+    check.reset()
+    assert check.refusal(1, capture_t=20.0, now=20.0) == ""
+    with pytest.raises(ValueError, match="max_age_s"):
+        FreshnessCheck("pads", 0.0)
+
+
+def test_a_pad_of_an_arm_that_stopped_refreshing_is_stale():
+    capture = np.array([9.9, 9.9, 9.0, np.nan])  # two pads of a live arm, one of a dead bus, one never read
+    np.testing.assert_array_equal(stale(capture, now=10.0, max_age_s=0.8), [False, False, True, True])
+
+
+@pytest.mark.parametrize("intentional", [True, False])
+@pytest.mark.parametrize("touched", [True, False])
+@pytest.mark.parametrize("arrived", [True, False])
+def test_the_decision_yields_only_to_a_fresh_intentional_touch(intentional, touched, arrived):
+    assert arm_compliant(True, intentional, touched, arrived) is (intentional and touched and arrived)
+    assert arm_compliant(False, intentional, touched, arrived) is touched  # the pads alone
