@@ -31,12 +31,14 @@ def build_parser() -> argparse.ArgumentParser:
         prog="phri-demo",
         description="Intention and attention recognition for safe pHRI (Wong et al.): "
         "demonstrations, training and evaluation. With no subcommand: "
-        "`phri-demo compare --out recordings/`.",
+        "`phri-demo compare --out recordings/ --overwrite` (it replaces the previous run's outputs there).",
+        allow_abbrev=False,
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name, help_text in SUBCOMMANDS.items():
         module = importlib.import_module(f"demo.commands.{name}")
-        sp = sub.add_parser(name, help=help_text, description=help_text)
+        # no abbreviations: sweep's --faults taken for run's --fault, with other semantics, ran silently
+        sp = sub.add_parser(name, help=help_text, description=help_text, allow_abbrev=False)
         module.add_arguments(sp)
     return parser
 

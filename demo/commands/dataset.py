@@ -19,7 +19,7 @@ from pipeline.errors import InputError
 
 def add_arguments(parser) -> None:
     parser.add_argument("--episodes", type=int, default=60,
-                        help="number of episodes (default 60: about 3000 usable frames, the paper's size)")
+                        help="number of episodes (default 60: about 4000 usable frames; the paper's data has 3002)")
     parser.add_argument("--seconds", type=float, default=20.0, help="length of each episode in s (default 20)")
     parser.add_argument("--seed", type=int, default=0, help="dataset seed (default 0)")
     parser.add_argument("--jobs", type=int, default=1, help="episodes simulated in parallel (processes, default 1)")

@@ -13,11 +13,11 @@ import sys
 def add_arguments(parser) -> None:
     parser.add_argument("--safety", choices=("on", "off"), default="on",
                         help="safety stop at the start: on = Case 1, off = Case 2 (key t toggles it)")
-    parser.add_argument("--seed", type=int, default=0, help="seed of the person's script and the sensors' noise")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the person's script and the sensors' noise (default 0)")
     parser.add_argument("--train-data", default=None, metavar="CSV",
                         help="train the robot's kNN-11 on this CSV (default: the synthetic training data)")
     parser.add_argument("--pipeline-hz", type=float, default=10.0,
-                        help="camera pipeline rate (Hz; the paper's about 4-10)")
+                        help="camera pipeline rate (Hz; the paper's about 4-10; default 10, at most the physics' 1000)")
     parser.add_argument("--no-real-time", action="store_true",
                         help="run as fast as the simulation goes instead of at the wall clock's pace")
 

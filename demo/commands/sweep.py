@@ -9,10 +9,12 @@ already in DIR/sweep.csv are not run again.
 """
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
 from demo.sensors.faults import FAULTS
 from demo.sweep.config import DEFAULT_PARAMS, PHYSICS_HZ, PIPELINE_HZ
+from pipeline.errors import InputError
 
 RATES = f"physics {PHYSICS_HZ:g} Hz, pipeline {PIPELINE_HZ:g} Hz unless --pipeline-hz says otherwise, no video"
 
@@ -44,6 +46,9 @@ def add_arguments(parser) -> None:
                              "(default: a local Ray started for the run)")
     parser.add_argument("--out", type=Path, required=True, help="output folder")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    # run's and compare's --fault (faults acting together) is not a sweep's --faults (each
+    # fault a sweep of its own): taken only to say so, rather than read as an abbreviation
+    parser.add_argument("--fault", dest="single_fault", action="append", default=None, help=argparse.SUPPRESS)
 
 
 def run(args) -> int:
@@ -51,6 +56,10 @@ def run(args) -> int:
     from demo.sweep.console import print_outcome
     from demo.sweep.runner import run_sweep
 
+    if args.single_fault:
+        raise InputError(f"--fault {args.single_fault[0]}: a sweep takes --faults LIST, each fault a sweep of its own "
+                         f"(e.g. --faults none,{args.single_fault[0]}); --fault, faults acting together, is for run "
+                         "and compare")
     config = build_config(args.episodes, args.faults, args.seed, args.seconds, args.jobs, args.backend, args.address,
                           args.pipeline_hz)
     check_out_dir(args.out)

@@ -17,9 +17,11 @@ def add_arguments(parser) -> None:
     parser.add_argument("--data", required=True, help="training CSV in the paper's layout, or 'default'")
     parser.add_argument("--features", default="all",
                         help="feature set, e.g. TS+HP+GA+GS (TS, HP, HS, GA, GS; default: all five)")
-    parser.add_argument("--model", default="knn11", choices=("svm", "nn", "knn11", "knn51"))
+    parser.add_argument("--model", default="knn11", choices=("svm", "nn", "knn11", "knn51"),
+                        help="classifier (default knn11, the robot's: kNN with k = 11, distance weights)")
     parser.add_argument("--scaling", type=Path, default=None,
-                        help="JSON file with the data's scaling constants (default: NAME.scaling.json beside the CSV)")
+                        help="JSON file with the data's scaling constants (default: NAME.scaling.json beside the CSV, else the "
+                             "committed default_train.scaling.json, as the README says)")
     parser.add_argument("--out", type=Path, required=True, help="model file to write (JSON)")
 
 

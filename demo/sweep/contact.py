@@ -1,9 +1,9 @@
 """Peak contact force between the person and the robot, by body region, against ISO/TS 15066.
 
 Limits (N) for *transient* contact, twice the quasi-static maxima of ISO/TS 15066:2016 Annex A,
-Table A.2, as given in the project's reference (``shared/reference/iso_ts_15066.md``: a
-third-party power-and-force-limiting calculator, cross-checked against a second summary; the
-standard's own text was not at hand):
+Table A.2, as given in the reference material this project was written from (a summary outside
+the repository: a third-party power-and-force-limiting calculator, cross-checked against a
+second summary; the standard's own text was not at hand):
 
 =====================  ===========
 region                 transient N

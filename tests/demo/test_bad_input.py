@@ -140,6 +140,8 @@ CASES = [
     (["dataset", "--episodes", "2", "--pipeline-hz", "300", "--out", "{dir}/d.csv"],
      "--pipeline-hz (300 Hz) cannot exceed --physics-hz (250 Hz)"),
     (["dataset", "--episodes", "2", "--physics-hz", "inf", "--out", "{dir}/d.csv"], "--physics-hz must be a finite number"),
+    # run's --fault is no abbreviation of sweep's --faults (other semantics: one sweep per fault)
+    (["sweep", "--episodes", "1", "--fault", "camera_freeze", "--out", "{dir}/sw"], "a sweep takes --faults LIST"),
     (["gui", "--pipeline-hz", "5000"], "--pipeline-hz (5000 Hz) cannot exceed the physics' rate (1000 Hz)"),
     (["dataset", "--episodes", "2", "--seed", "-4", "--out", "{dir}/d.csv"], "--seed must be >= 0"),
     (["dataset", "--episodes", "2", "--out", "{dir}/nowhere/d.csv"], "the folder {dir}/nowhere does not exist"),
@@ -196,3 +198,10 @@ def test_a_fresh_process_says_one_line_and_nothing_else(tmp_path, argv):
                           timeout=120)
     assert done.returncode == 2 and done.stdout == ""
     assert len(done.stderr.strip().splitlines()) == 1 and done.stderr.startswith("phri-demo ")
+
+
+def test_options_are_never_abbreviated(capsys):
+    # argparse took sweep's --fault for --faults (and a second --fault replaced the first)
+    with pytest.raises(SystemExit) as stop:
+        cli.main(["run", "body_collision", "--safety", "on", "--out", "x", "--no-vid"])
+    assert stop.value.code == 2 and "unrecognized arguments: --no-vid" in capsys.readouterr().err
