@@ -106,7 +106,6 @@ class FeatureSet:
         return self.name
 
 
-ALL_FEATURES = FeatureSet(frozenset(REDUCED_FEATURES))
 # The paper's seven feature sets (Table I, top to bottom = its files 1 to 7).
 PAPER_FEATURE_SETS = tuple(
     FeatureSet.parse(name)

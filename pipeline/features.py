@@ -54,7 +54,6 @@ class FeatureConfig:
       ``Observation.poi_px`` must have them all (NaN when not visible).
     - ``gating``: gamma-gating of the distances (False for the HP-only ablation: every sensor
       counts, touched or not).
-    - ``touch_threshold``: a sensor reading at or above it is active.
     - ``compute_full``: also build the full per-sensor vector (a little slower).
     - ``speed_baseline_s``: the reduced vector's speeds are taken against the newest earlier
       frame at least this much older that has the value (else the last one that has it).
@@ -62,7 +61,6 @@ class FeatureConfig:
 
     poi_names: tuple[str, ...] = DEFAULT_POIS
     gating: bool = True
-    touch_threshold: float = 0.5
     compute_full: bool = True
     # Speeds span at least this long: the previous frame at the paper's 4-5 Hz, two frames back
     # at 10 Hz. Over one 0.1 s frame, estimation noise alone reads as fast motion (the gaze
@@ -251,7 +249,7 @@ class FeatureExtractor:
             raise ValueError(f"number of sensors changed from {self._n_sensors} to {touch.size}")
 
         touch_known = math.isfinite(touch.sum())
-        touched = touch >= cfg.touch_threshold
+        touched = touch == 1.0  # Observation keeps 0, 1 and NaN (anything else is unknown)
         any_touch = bool(touched.any())
         gamma = (1.0 if any_touch else 0.0) if touch_known else math.nan
         used = touched if cfg.gating else np.ones(touch.size, dtype=bool)

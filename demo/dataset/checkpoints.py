@@ -12,6 +12,7 @@ import json
 import os
 import pickle
 import shutil
+import sys
 from pathlib import Path
 
 from pipeline.errors import InputError
@@ -53,7 +54,10 @@ class EpisodeCheckpoints:
         try:
             with path.open("rb") as f:
                 return pickle.load(f)
-        except Exception:  # noqa: BLE001 -- a damaged file (writes are atomic, so not ours): run it again
+        except (pickle.UnpicklingError, EOFError, AttributeError, ImportError, ValueError, TypeError) as exc:
+            # damaged, or written by another version of the code: said, and the episode runs again
+            print(f"note: {path}: not a finished episode of this version ({type(exc).__name__}); running it again",
+                  file=sys.stderr)
             path.unlink(missing_ok=True)
             return None
 
@@ -62,6 +66,8 @@ class EpisodeCheckpoints:
         tmp = path.with_suffix(".tmp")
         with tmp.open("wb") as f:
             pickle.dump(recording, f, protocol=pickle.HIGHEST_PROTOCOL)
+            f.flush()
+            os.fsync(f.fileno())  # on disk before the name says finished (a power cut keeps no half file)
         os.replace(tmp, path)
 
     def remove(self) -> None:

@@ -14,10 +14,13 @@ import numpy as np
 
 from demo.gui.controls import KEY_HELP
 from demo.recording.case_video import VideoConfig
+from demo.recording.overlays import GREEN as VIDEO_GREEN
+from demo.recording.overlays import RED as VIDEO_RED
 from demo.safety import Case
 
-GREEN = (0.0, 0.7, 0.0)
-RED = (0.85, 0.0, 0.0)
+# the videos' label colours (RGB 0-255) in PyBullet's 0-1: one palette, "as in the videos"
+GREEN = tuple(c / 255.0 for c in VIDEO_GREEN)
+RED = tuple(c / 255.0 for c in VIDEO_RED)
 INK = (0.1, 0.1, 0.1)
 
 _VIDEO = VideoConfig()

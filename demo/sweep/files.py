@@ -18,6 +18,7 @@ import io
 import json
 import math
 import os
+import sys
 from pathlib import Path
 from typing import Iterable
 
@@ -76,7 +77,11 @@ def read_rows(path: Path) -> dict[Key, dict]:
         raise InputError(f"--out: {path} is not a sweep file of this version (its header differs); "
                          "choose another --out")
     for n, fields in enumerate(reader, start=2):
-        if len(fields) != len(HEADER):  # a line cut short by a crash: that pair runs again
+        if len(fields) != len(HEADER):
+            # a crash cuts only the last line, which _complete_lines dropped; a line like this
+            # inside the file is from an older version's resume, or an edit: said, and run again
+            print(f"note: {path}, line {n}: {len(fields)} fields, not {len(HEADER)}; that pair runs again",
+                  file=sys.stderr)
             continue
         where = f"{path}, line {n}"
         row = {name: parse_value(name, text, where) for name, text in zip(HEADER, fields)}

@@ -31,7 +31,7 @@ from typing import Sequence
 import numpy as np
 
 from demo.recording.metrics import ee_path_length_m
-from demo.sweep.truth import Truth, default_end_s, overlap_s
+from demo.sweep.truth import EPS_S, Truth, default_end_s, overlap_s
 
 PUSHED_N = 2.0
 DESIGNED_DELAY_S = 1.0
@@ -95,7 +95,7 @@ def _overlap_with(span: tuple[float, float], intervals) -> float:
 
 def _first_frame(records, start_s: float, end_s: float, want_stiff: bool) -> float | None:
     for r in records:
-        if r.t >= start_s - 1e-9 and r.t < end_s and (r.stiffness == "stiff") == want_stiff:
+        if r.t >= start_s - EPS_S and r.t < end_s and (r.stiffness == "stiff") == want_stiff:
             return max(0.0, r.t - start_s)
     return None
 
