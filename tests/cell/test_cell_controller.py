@@ -134,3 +134,31 @@ def test_stiffening_resets_q_desired_and_ramps_the_gains_up(world):
     start = world.pois.position("tool_tip")
     world.step(500)
     assert np.linalg.norm(world.pois.position("tool_tip") - start) < 0.02  # and then it holds
+
+
+# found by a mutation audit: a carried-over spring torque that never fades ----------------------------------------------------------------------------------------------
+def test_after_switching_to_compliant_under_a_push_the_released_arm_stays_put():
+    from demo.cell.world import World, WorldConfig
+
+    world = World(WorldConfig(recolour_pads=False))
+    try:
+        pushing = [True]
+
+        def push(w):
+            if pushing[0]:
+                w.apply_external_force("right_tool_tip", np.array([0.0, 0.0, -30.0]), w.pois.position("tool_tip"))
+
+        world.add_pre_step_hook(push)
+        world.step(300)                    # stiff springs loaded by the push
+        world.controller.set_mode("compliant")
+        pushing[0] = False                 # the user lets go as the arm yields
+        world.step(int(round(world.controller.config.switch_ramp_s / world.dt)) + 2)
+        assert np.allclose(world.controller._hold, 0.0)
+        start = world.pois.position("tool_tip")
+        worst = 0.0
+        for _ in range(100):
+            world.step(10)
+            worst = max(worst, float(np.linalg.norm(world.pois.position("tool_tip") - start)))
+        assert worst < 0.02                # no carried-over torque driving the soft arm away
+    finally:
+        world.close()

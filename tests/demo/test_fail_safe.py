@@ -242,3 +242,74 @@ def test_a_fault_window_after_a_scenarios_end_is_not_listed_as_acting_there():
     faults = [parse_fault(f) for f in ("camera_freeze@6-7", "gaze_loss@4-9", "camera_drop")]
     counts = fail_safe_counts(result, faults)
     assert counts["faults"] == ["gaze_loss@4-9", "camera_drop"]
+
+
+# --- found by a mutation audit: each test fails when its rule is broken (the record alone said
+# stiff, or a refusal was never reached at the CellEnv level) ---------------------------------------
+def run_with_modes(env):
+    """Every frame's record, and the controller's mode right after it (what the arm does)."""
+    env.reset()
+    records, modes = [], []
+    terminated = False
+    while not terminated:
+        _, _, terminated, _, info = env.step()
+        records.append(info["record"])
+        modes.append(env.world.controller.mode)
+    return records, modes
+
+
+# E1 ----------------------------------------------------------------------------------------------
+def test_an_exception_stiffens_the_arm_itself_not_only_the_record():
+    class Raising(AlwaysIntentional):
+        t = None
+
+        def predict_one(self, x):
+            if 3.0 <= self.t < 3.05:
+                raise RuntimeError("boom")
+            return 1
+
+    clf = Raising()
+    with env_with(clf) as env:
+        physics = []   # (t, mode) at every physics step, after the env's own watchdog
+        env.world.add_pre_step_hook(lambda w: physics.append((w.t, w.controller.mode)))
+        env.reset()
+        terminated, records = False, []
+        while not terminated:
+            clf.t = env.world.t
+            _, _, terminated, _, info = env.step()
+            records.append(info["record"])
+    (failed,) = [r for r in records if 3.0 <= r.t < 3.05]
+    assert "boom" in failed.problem and failed.stiffness == "stiff"
+    assert any(m == "compliant" for t, m in physics if 2.8 <= t < 3.0 - 1e-9)   # it was yielding
+    after = [m for t, m in physics if failed.t - 1e-9 <= t < failed.t + 0.1 - 1e-9]
+    assert after and all(m == "stiff" for m in after)   # from the first physics step, not 0.25 s later
+
+
+# E8 / P2 -----------------------------------------------------------------------------------------
+def test_late_camera_frames_are_refused_and_the_arm_stiffens():
+    with env_with(AlwaysIntentional(), faults=(parse_fault("camera_delay:0.5@2.5-4.5"),)) as env:
+        records, modes = run_with_modes(env)
+    late = [r for r in records if 3.05 <= r.t < 4.5 - 1e-9]
+    assert late and all(not r.valid and "s old" in r.problem for r in late), late[0].problem
+    assert all(r.stiffness == "stiff" and m == "stiff" for r, m in zip(records, modes) if 2.8 <= r.t < 4.5 - 1e-9)
+
+
+# P4 / P6 -----------------------------------------------------------------------------------------
+@pytest.mark.parametrize("case", [Case.SAFETY_ON, Case.SAFETY_OFF])
+def test_pads_that_stopped_refreshing_are_unknown_and_the_arm_stiffens(case):
+    # the right arm's bus dies at 2.5 s while the right hand guides it: its pads keep reading the
+    # touch of 2.4 s; from 3.2 s (2 refresh periods) they are unknown
+    with env_with(AlwaysIntentional(), case=case, faults=(parse_fault("arm_bus_dead:right@2.5-4.5"),)) as env:
+        records, modes = run_with_modes(env)
+    assert any(r.stiffness == "compliant" for r in records if 2.0 <= r.t < 2.5)  # yielding before
+    stale = [r for r in records if 3.25 <= r.t < 4.5 - 1e-9]
+    assert stale and all(np.isnan(r.gamma) and not r.valid and "pads older than" in r.problem for r in stale)
+    assert all(r.stiffness == "stiff" for r in stale if r.t >= 3.5)
+
+
+# P5 ----------------------------------------------------------------------------------------------
+def test_a_lost_pad_reading_is_unknown_not_untouched():
+    with env_with(AlwaysIntentional(), case=Case.SAFETY_OFF, faults=(parse_fault("pad_delay:0.5"),)) as env:
+        records, _ = run_with_modes(env)
+    lost = [r for r in records if 0.2 <= r.t < 0.5 - 1e-9]   # nothing captured 0.5 s ago yet
+    assert lost and all(np.isnan(r.gamma) and not r.valid and r.problem == "no pad reading" for r in lost)

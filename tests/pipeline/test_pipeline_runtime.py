@@ -218,3 +218,40 @@ def test_build_observation_knows_the_image_size_too():
     obs = build_observation(0.0, np.array((1.0, 0.0)), SENSORS, [], head_px=(1000.0, 100.0), gaze_px=AT_TOOL,
                             poi_px=POIS, image_size_px=(640, 480))
     assert np.isnan(obs.head_px).all()  # outside a 640 x 480 image: no measurement
+
+
+
+
+class _AlwaysOne:
+    def predict_one(self, x):
+        return 1
+
+
+def test_every_other_frame_invalid_never_makes_the_touch_intentional():
+    # found by a mutation audit: invalid frames kept out of the window doubled the frame period,
+    # halved the denominator, and a flickering perception made the arm yield
+    rec = IntentionRecognizer(_AlwaysOne(), "all", None)
+    out = [rec.update(observation(0.1 * k, left=TOUCHING if k % 2 == 0 else np.full(3, np.nan))) for k in range(30)]
+    assert [o.valid for o in out[:4]] == [True, False, True, False]
+    assert not any(o.intentional for o in out)   # 5 of 10 frames in every full window: a tie
+    assert out[-2].smoothed == pytest.approx(0.5)
+
+
+@pytest.mark.parametrize("head, gaze", [((-5000.0, -5000.0), (-4990.0, -4990.0)), ((100.0, -300.0), (110.0, -290.0))])
+def test_a_head_beyond_either_edge_of_the_image_is_unknown(head, gaze):
+    from pipeline.features import FeatureExtractor
+
+    obs = Observation(0.0, np.array([1.0, 0.0]), SENSORS, TOUCHING, ELSEWHERE, head, gaze, POIS,
+                      image_size_px=(424, 240))
+    assert np.isnan(obs.head_px).all()
+    f = FeatureExtractor().update(obs)
+    assert not f.valid and np.isnan(f.alpha)
+
+
+def test_a_frame_without_gaze_does_not_cost_the_next_one():
+    from pipeline.features import FeatureExtractor
+
+    ex = FeatureExtractor()
+    first, lost, after = (ex.update(observation(0.0)), ex.update(observation(0.25, gaze=(np.nan, np.nan))),
+                          ex.update(observation(0.5)))
+    assert first.valid and not lost.valid and after.valid and after.alpha_dot == 0.0
