@@ -12,6 +12,7 @@ identical human script and seeds, so they are paired.
 from __future__ import annotations
 
 import math
+import numbers
 import time
 from dataclasses import dataclass, field
 from typing import Sequence
@@ -59,16 +60,28 @@ class CaseConfig:
         return self.watchdog_s if self.watchdog_s is not None else 2.5 * self.pipeline_period_s
 
 
+# The pipeline runs every round(physics / pipeline) physics steps; a rate that rounding moves by
+# more than this is refused (the dataset's and sweeps' "4 Hz" at 250 Hz physics is 4.03 Hz).
+RATE_TOLERANCE = 0.05
+
+
 def check_rates(physics_hz, pipeline_hz, names=("physics_hz", "pipeline_hz")) -> None:
-    """Both rates finite numbers > 0 (Hz), the pipeline no faster than the physics it runs on
-    (it runs every round(physics_hz / pipeline_hz) steps: faster would silently be the physics'
-    rate). ``names``: how the caller calls them (an option, a field)."""
+    """Both rates finite numbers > 0 (Hz), and a pipeline rate the physics' steps can give: it
+    runs every round(physics_hz / pipeline_hz) steps, so a faster one, or 700 Hz on 1000 Hz
+    physics (every step: 1000 Hz), would silently be another rate. ``names``: how the caller
+    calls them (an option, a field)."""
     for name, value in zip(names, (physics_hz, pipeline_hz)):
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+        if (isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real) or not math.isfinite(value)
+                or value <= 0):
             raise InputError(f"{name} must be a finite number > 0 (Hz), got {value!r}")
     if pipeline_hz > physics_hz:
         raise InputError(f"{names[1]} ({pipeline_hz:g} Hz) cannot exceed {names[0]} ({physics_hz:g} Hz): "
                          "the pipeline runs on the physics' steps")
+    every = max(1, round(physics_hz / pipeline_hz))
+    actual = physics_hz / every
+    if abs(actual - pipeline_hz) > RATE_TOLERANCE * pipeline_hz:
+        raise InputError(f"{names[1]} ({pipeline_hz:g} Hz) would run every {every} physics step(s) of "
+                         f"{names[0]} ({physics_hz:g} Hz), at {actual:g} Hz: choose {physics_hz:g} / n Hz")
 
 
 def check_camera(case: Case, camera: bool) -> None:

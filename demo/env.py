@@ -186,7 +186,8 @@ class CellEnv:
         if estimate.valid:
             self._last_valid_t = t
         if self.video is not None:
-            self.video.pipeline_frame(self._seen, estimate.intentional, record.fault)
+            # the label shows the decision: a frame whose input failed is unintentional, red
+            self.video.pipeline_frame(self._seen, estimate.intentional and not input_failed, record.fault)
         return record, estimate
 
     def _failed_frame(self, exc: Exception):

@@ -1,4 +1,5 @@
-"""The paper's key decision, in one place: when the arm may yield to a touch.
+"""The paper's key decision for the demonstrator: when the arm may yield to a touch, per case
+(the rule itself is :func:`pipeline.decision.arm_compliant`, which a real robot calls too).
 
 Two cases are compared throughout the project (paper, Section VI-B):
 
@@ -6,13 +7,15 @@ Two cases are compared throughout the project (paper, Section VI-B):
   smoothed classifier output says it is intentional; otherwise it stiffens and resists. (The
   paper lets stiffness follow the smoothed output alone; requiring the touch as well stops the
   arm drifting through the smoothing's tail after the user lets go.)
+  A camera input that failed (lost, seen before, too old) stiffens it at once, whatever the
+  window holds.
 - **Case 2, safety stop off**: the arm is compliant whenever a touch pad reads a touch, which is
   what a robot without intention recognition does.
 
 :class:`Case` is the one type that names them: the CLI's ``--safety on|off``, the output file
 stems ``case1``/``case2``, the ``safety`` column of ``frames.csv``, and the labels of videos,
-plots and the GUI all come from it. :func:`arm_compliant` is the policy; change it here and every
-run, recording and plot follows.
+plots and the GUI all come from it. :func:`arm_compliant` is the policy of every run, recording
+and plot; change the rule in ``pipeline/decision.py``.
 """
 from __future__ import annotations
 

@@ -9,7 +9,9 @@ feature extractor, the classifier and the smoother, which say whether the touch 
   constants, and the feature subsets (column selections) of its ablation.
 - ``models``, ``knn``: the four classifiers with the paper's settings; the robot's fast kNN.
 - ``smoothing``, ``runtime``: the 1 s moving window; :class:`~pipeline.runtime.IntentionRecognizer`,
-  the per-frame call the robot makes.
+  the per-frame call the robot makes (it refuses a frame it cannot judge rather than raise).
+- ``freshness``, ``decision``: inputs with identity and age (a frame seen before or too old is
+  refused); when the arm yields (a touch now, intentional, inputs fresh).
 - ``datasets``, ``model_io``: dataset CSV files (the paper's layout) and JSON model files.
 - ``evaluation``, ``reproduction``, ``paper_results``: metrics, McNemar, and the paper's
   Tables I and II recomputed from its released data beside its published numbers.

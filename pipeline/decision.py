@@ -5,6 +5,8 @@ controller calls the same rule as the simulation (``demo.safety.arm_compliant`` 
 """
 from __future__ import annotations
 
+import numpy as np
+
 
 def arm_compliant(safety_stop: bool, intentional: bool, touched: bool, inputs_arrived: bool = True) -> bool:
     """Whether the arm yields at this pipeline frame.
@@ -21,6 +23,16 @@ def arm_compliant(safety_stop: bool, intentional: bool, touched: bool, inputs_ar
     a third of the touch frames in the simulation, and stiffening at each would stutter.
     Without the safety stop the arm follows every touch the pads read.
     """
-    if safety_stop:
-        return bool(intentional) and bool(touched) and bool(inputs_arrived)
-    return bool(touched)
+    stop_off = isinstance(safety_stop, (bool, np.bool_, int, float)) and safety_stop == 0
+    if not stop_off:  # only a plain False (or 0) turns the stop off: None or NaN keep it on
+        return _yes(intentional) and _yes(touched) and _yes(inputs_arrived)
+    return _yes(touched)
+
+
+def _yes(value) -> bool:
+    """True only for a real yes (True, or a number equal to 1): NaN, None or "false" are doubt,
+    and doubt keeps the arm stiff (``bool(nan)`` is True: a NaN touch would have yielded)."""
+    try:
+        return bool(value == 1) and not isinstance(value, str)
+    except (TypeError, ValueError):
+        return False

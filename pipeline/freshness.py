@@ -9,6 +9,8 @@ The simulation's perception (``demo/perception/simulated.py``) uses these checks
 """
 from __future__ import annotations
 
+import numbers
+
 import numpy as np
 
 
@@ -17,15 +19,17 @@ class FreshnessCheck:
     last one used (by sequence number) and at most ``max_age_s`` old when it is used."""
 
     def __init__(self, name: str, max_age_s: float):
-        if not (isinstance(max_age_s, (int, float)) and max_age_s > 0):
+        if isinstance(max_age_s, bool) or not (isinstance(max_age_s, numbers.Real) and max_age_s > 0):
             raise ValueError(f"FreshnessCheck({name!r}): max_age_s must be a number > 0 (s), got {max_age_s!r}")
         self.name, self.max_age_s = name, float(max_age_s)
         self.last_used_seq: int | None = None
 
     def refusal(self, seq: int, capture_t: float, now: float) -> str:
         """Why the reading cannot be used now ("" when it can)."""
-        if self.last_used_seq is not None and seq <= self.last_used_seq:
+        if self.last_used_seq is not None and seq == self.last_used_seq:
             return f"{self.name} {seq} seen before"
+        if self.last_used_seq is not None and seq < self.last_used_seq:  # a late queue's older frame
+            return f"{self.name} {seq} older than the last used ({self.last_used_seq})"
         age = now - capture_t
         if not age <= self.max_age_s:  # NaN ages are refused too
             return f"{self.name} {age:.2f} s old"

@@ -5,8 +5,12 @@ classifier inputs are not all finite (a perception failure) is not classified: i
 is 0 and it counts as unintentional in the smoothing window; ``problem`` says which input was
 unknown. A frame that cannot be judged at all (an observation that is not one, a time stamp
 not after the last, a sensor count that changed, a classifier that raised) is refused: raw 0,
-*intentional False*, the reason in ``problem``, and the recognizer's state as it was. Whether the
-arm yields is :func:`pipeline.decision.arm_compliant`'s rule on top (a touch now, inputs fresh).
+*intentional False*, the reason in ``problem``; the window counts it as 0 when its stamp is after
+the last, and the features keep their history (the extractor refuses a bad frame before it
+changes anything; a frame whose classifier raised keeps its features). An ``Observation`` with a
+bad field cannot be built at all: its constructor raises ``ValueError`` naming the field, in the
+caller's loop, which must then decide stiff. Whether the arm yields is
+:func:`pipeline.decision.arm_compliant`'s rule on top (a touch now, inputs fresh).
 """
 from __future__ import annotations
 
@@ -19,7 +23,7 @@ import numpy as np
 
 from .feature_sets import FeatureSet
 from .features import DEFAULT_POIS, FeatureConfig, FeatureExtractor, FrameFeatures
-from .observation import Observation
+from .observation import MAX_TIME_S, Observation
 from .scaling import FeatureScaling
 from .smoothing import MovingWindowSmoother, SmoothingConfig
 
@@ -99,18 +103,21 @@ class IntentionRecognizer:
         try:
             return self._update(obs)
         except Exception as exc:  # noqa: BLE001 -- a frame that cannot be judged is unintentional
-            return self.refuse(getattr(obs, "t", math.nan), f"error: {type(exc).__name__}: {exc}")
+            # only an Observation's own stamp enters the window: a stray object's "t" of 1e9
+            # would have refused every later frame as going back in time
+            t = getattr(obs, "t", math.nan) if isinstance(obs, Observation) else math.nan
+            return self.refuse(t, f"error: {type(exc).__name__}: {exc}")
 
     def refuse(self, t, problem: str) -> IntentionEstimate:
         """A frame that could not be judged: raw 0, not intentional, no features; the window counts
-        it as 0 when its time stamp is after the last one (a repeated or backward stamp adds no
-        frame: it tells nothing new)."""
+        it as 0 when its time stamp is a plausible one after the last (a repeated or backward stamp
+        adds no frame: it tells nothing new)."""
         try:
             t = float(t)
         except (TypeError, ValueError, OverflowError):
             t = math.nan
         smoother, mean = self.smoother, 0.0
-        if math.isfinite(t) and (smoother.last_t is None or t > smoother.last_t):
+        if math.isfinite(t) and abs(t) <= MAX_TIME_S and (smoother.last_t is None or t > smoother.last_t):
             mean = smoother.update(t, 0).mean
         return IntentionEstimate(t, FrameFeatures(t, NAN5.copy(), math.nan, math.nan), 0, mean, False, False, problem)
 

@@ -21,6 +21,8 @@ import statistics
 from collections import deque
 from dataclasses import dataclass
 
+from .observation import MAX_TIME_S
+
 # Frames exactly one window old are out; this absorbs time-stamp rounding (e.g. 0.1 s steps),
 # and with stamps in seconds since 1970 (1.6e9 s, where a double resolves 2.4e-7 s) the rounding
 # of the stamps themselves: a few units in their last place.
@@ -78,6 +80,8 @@ class MovingWindowSmoother:
         t = float(t)
         if not math.isfinite(t):
             raise ValueError(f"smoother: time stamp must be finite, got {t}")
+        if abs(t) > MAX_TIME_S:  # nanoseconds: the window would hold one frame, or none
+            raise ValueError(f"smoother: time stamps must be in seconds, got {t!r} (beyond {MAX_TIME_S:g} s)")
         if self._last_t is not None and not t > self._last_t:  # a frame again adds no evidence
             raise ValueError(f"smoother: time stamps must increase: {t} after {self._last_t}")
         if self._last_t is not None:

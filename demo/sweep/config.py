@@ -163,7 +163,10 @@ class SweepConfig:
             robot.update(path.read_bytes() if path.is_file() else b"missing")
         return {"seed": self.seed, "seconds": self.seconds, "physics_hz": self.physics_hz,
                 "pipeline_hz": self.pipeline_hz, "video": False, "toward_workpiece_share": TOWARD_WORKPIECE_SHARE,
-                "episode_config": draws, "robot_model": robot.hexdigest()[:16], "case2_camera": False}
+                "episode_config": draws, "robot_model": robot.hexdigest()[:16], "case2_camera": False,
+                # Case 1 stiffens at once on a camera input that failed (was: only in the window);
+                # rows made before differ under the camera faults, so such a folder is not resumed
+                "failed_input_stiffens": True}
 
 
 def min_seconds() -> float:

@@ -200,8 +200,8 @@ def test_a_fresh_process_says_one_line_and_nothing_else(tmp_path, argv):
     assert len(done.stderr.strip().splitlines()) == 1 and done.stderr.startswith("phri-demo ")
 
 
-def test_options_are_never_abbreviated(capsys):
+def test_options_are_never_abbreviated(capsys, tmp_path):
     # argparse took sweep's --fault for --faults (and a second --fault replaced the first)
     with pytest.raises(SystemExit) as stop:
-        cli.main(["run", "body_collision", "--safety", "on", "--out", "x", "--no-vid"])
+        cli.main(["run", "body_collision", "--safety", "on", "--out", str(tmp_path / "x"), "--no-vid"])
     assert stop.value.code == 2 and "unrecognized arguments: --no-vid" in capsys.readouterr().err

@@ -168,3 +168,10 @@ def test_a_case_refuses_rates_it_cannot_run(rates, message):
     # a pipeline faster than the physics ran at the physics' rate without a word
     with pytest.raises(ValueError, match=message.replace("(", r"\(").replace(")", r"\)")):
         CaseConfig(video=None, progress=False, **rates)
+
+
+def test_a_rate_the_physics_steps_cannot_give_is_refused_and_numpy_numbers_are_numbers():
+    # 700 Hz on 1000 Hz physics ran every step: 1000 Hz, without a word
+    with pytest.raises(ValueError, match=r"every 1 physics step\(s\).*at 1000 Hz"):
+        CaseConfig(video=None, progress=False, pipeline_hz=700.0)
+    assert CaseConfig(video=None, progress=False, physics_hz=np.int64(250), pipeline_hz=np.float32(4.0)).pipeline_hz == 4.0

@@ -178,8 +178,8 @@ def test_a_camera_input_that_failed_stiffens_the_arm_at_once(fault):
             records = frames(env)
             results[case] = records, env.refused_frames
     records, refused = results[Case.SAFETY_ON]
-    failed = [r for r in records if 2.5 <= r.t < 3.5 and r.problem.startswith("camera frame")
-              or r.problem == "no camera frame delivered"]
+    failed = [r for r in records if 2.5 <= r.t < 3.5 and (r.problem.startswith("camera frame")
+                                                         or r.problem == "no camera frame delivered")]
     assert failed and refused == len(failed)
     assert all(r.stiffness == "stiff" for r in failed)
     assert any(r.intentional and r.gamma == 1.0 for r in failed)  # the window alone would have yielded

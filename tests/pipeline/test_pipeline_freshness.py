@@ -17,8 +17,10 @@ def test_a_frame_seen_before_or_too_old_is_refused_with_the_reason():
     check.used(1)
     assert check.refusal(1, capture_t=10.0, now=10.35) == "camera frame 1 seen before"  # frozen driver
     assert check.refusal(2, capture_t=10.0, now=10.75) == "camera frame 0.75 s old"  # a late queue
-    assert check.refusal(2, capture_t=math.nan, now=10.75).endswith("nan s old")  # no stamp: refused
-    assert check.refusal(3, capture_t=10.7, now=10.75) == ""
+    check.used(5)
+    assert check.refusal(4, capture_t=10.7, now=10.75) == "camera frame 4 older than the last used (5)"
+    assert check.refusal(6, capture_t=math.nan, now=10.75).endswith("nan s old")  # no stamp: refused
+    assert check.refusal(6, capture_t=10.7, now=10.75) == ""
     check.reset()
     assert check.refusal(1, capture_t=20.0, now=20.0) == ""
     with pytest.raises(ValueError, match="max_age_s"):
@@ -36,3 +38,27 @@ def test_a_pad_of_an_arm_that_stopped_refreshing_is_stale():
 def test_the_decision_yields_only_to_a_fresh_intentional_touch(intentional, touched, arrived):
     assert arm_compliant(True, intentional, touched, arrived) is (intentional and touched and arrived)
     assert arm_compliant(False, intentional, touched, arrived) is touched  # the pads alone
+
+
+@pytest.mark.parametrize("doubt", [math.nan, None, "true", np.nan])
+def test_doubt_is_no_yes(doubt):
+    # bool(nan) is True: a NaN touch (the pads unknown) passed as `touched` would have yielded
+    assert arm_compliant(True, True, doubt, True) is False
+    assert arm_compliant(True, doubt, True, True) is False
+    assert arm_compliant(False, True, doubt) is False
+    assert arm_compliant(doubt, False, True, True) is False  # a safety stop in doubt stays on
+    assert arm_compliant(np.False_, False, np.float64(1.0)) is True  # numpy's yes and no are plain ones
+
+
+def test_implausible_stamps_never_raise_through_the_fail_safe_path():
+    from pipeline.runtime import IntentionRecognizer
+    from pipeline.smoothing import MovingWindowSmoother
+
+    class Stray:  # not an Observation, with a time of its own
+        t = 1e300
+
+    rec = IntentionRecognizer(type("One", (), {"predict_one": lambda self, x: 1})(), "all", None)
+    assert rec.update(Stray()).problem.startswith("error: TypeError")
+    assert rec.refuse(1e16, "x").intentional is False and rec.smoother.last_t is None  # not in the window
+    with pytest.raises(ValueError, match="must be in seconds"):
+        MovingWindowSmoother().update(1.6262042815e18, 1)
