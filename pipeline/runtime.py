@@ -74,6 +74,9 @@ class IntentionRecognizer:
         self.extractor = FeatureExtractor(scaling, config)
         self.smoother = MovingWindowSmoother(smoothing)
         self._inputs = self.feature_set.reduced_indices
+        # what an unclassified frame lacked is said over the columns that decide its validity
+        self._checked_names = (REDUCED_NAMES if self.feature_set.gating
+                               else tuple(REDUCED_NAMES[i] for i in self._inputs))
         predict_one = getattr(classifier, "predict_one", None)
         if predict_one is None and not callable(getattr(classifier, "predict", None)):
             raise ValueError(f"IntentionRecognizer: the classifier must have predict_one(x) or predict(X), "
@@ -133,8 +136,7 @@ class IntentionRecognizer:
         raw = int(self._predict_one(x)) if valid else 0
         smoothed = self.smoother.update(features.t, raw)
         problem = "" if valid else unknown_inputs(features.reduced if self.feature_set.gating else x,
-                                                  REDUCED_NAMES if self.feature_set.gating else
-                                                  tuple(REDUCED_NAMES[i] for i in self._inputs))
+                                                  self._checked_names)
         return IntentionEstimate(features.t, features, raw, smoothed.mean, smoothed.intentional, valid, problem)
 
 
