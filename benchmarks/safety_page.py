@@ -137,6 +137,8 @@ def main(argv=None) -> int:
         parser.error(f"--notes {args.notes}: file not found")
     summaries = [json.loads((d / "summary.json").read_text()) for d in args.sweep_dirs]
     command = args.command if args.command is not None else shown_command(args.out)
+    if not command:  # a page without the commands that made it cannot be made again
+        parser.error(f"--out {args.out}: no \"Made with\" commands there to keep; give --command")
     text = page(summaries, command, args.notes.read_text() if args.notes else "")
     print(text)
     args.out.write_text(text)
@@ -148,14 +150,14 @@ def main(argv=None) -> int:
     return 0
 
 
-def shown_command(page_path: Path) -> str:
-    """The commands in the "Made with" block of the page at ``page_path`` (a placeholder if none)."""
+def shown_command(page_path: Path) -> str | None:
+    """The commands in the "Made with" block of the page at ``page_path`` (None: no such block)."""
     try:
         text = page_path.read_text()
     except OSError:
-        return "phri-demo sweep ..."
+        return None
     match = re.search(r"Made with:\n\n```bash\n(.*?)\n```", text, flags=re.S)
-    return match.group(1) if match else "phri-demo sweep ..."
+    return match.group(1) if match and "phri-demo sweep ..." not in match.group(1) else None
 
 
 if __name__ == "__main__":

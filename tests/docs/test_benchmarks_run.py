@@ -39,3 +39,23 @@ def test_a_quick_benchmark_runs_small_and_writes_its_json(tmp_path, script, args
 def test_a_bad_size_or_folder_is_one_line(tmp_path, script, args, message):
     done = run(script, *args, cwd=tmp_path)
     assert done.returncode == 2 and message in done.stderr and "Traceback" not in done.stderr
+
+
+def test_the_safety_page_is_not_made_without_the_commands_that_made_it(tmp_path):
+    # a page whose "Made with" block lost its commands cannot be made again from them
+    (tmp_path / "rows").mkdir()
+    (tmp_path / "rows" / "summary.json").write_text("{}")
+    done = run("safety_page.py", "rows", "--out", str(tmp_path / "page.md"), cwd=tmp_path)
+    assert done.returncode == 2 and "give --command" in done.stderr and "Traceback" not in done.stderr
+    assert not (tmp_path / "page.md").exists()
+
+
+def test_the_committed_safety_page_shows_the_commands_that_made_it():
+    sys.path.insert(0, str(REPO / "benchmarks"))
+    try:
+        from safety_page import shown_command
+    finally:
+        sys.path.remove(str(REPO / "benchmarks"))
+    command = shown_command(REPO / "docs" / "safety.md")
+    assert command and "phri-demo sweep --episodes 200 --faults none" in command
+    assert "benchmarks/safety_page.py" in command
