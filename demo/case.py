@@ -66,7 +66,8 @@ RATE_TOLERANCE = 0.05
 
 
 def check_rates(physics_hz, pipeline_hz, names=("physics_hz", "pipeline_hz")) -> None:
-    """Both rates finite numbers > 0 (Hz), and a pipeline rate the physics' steps can give: it
+    """Both rates finite numbers > 0 (Hz), a pipeline rate of at least 3 Hz (the smoothing
+    window's 3 frames a second), and one the physics' steps can give: it
     runs every round(physics_hz / pipeline_hz) steps, so a faster one, or 700 Hz on 1000 Hz
     physics (every step: 1000 Hz), would silently be another rate. ``names``: how the caller
     calls them (an option, a field)."""
@@ -74,6 +75,12 @@ def check_rates(physics_hz, pipeline_hz, names=("physics_hz", "pipeline_hz")) ->
         if (isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real) or not math.isfinite(value)
                 or value <= 0):
             raise InputError(f"{name} must be a finite number > 0 (Hz), got {value!r}")
+    from pipeline.smoothing import MIN_WINDOW_FRAMES, SmoothingConfig
+
+    slowest = MIN_WINDOW_FRAMES / SmoothingConfig().window_s
+    if pipeline_hz < slowest:  # the window would never hold enough frames: never intentional
+        raise InputError(f"{names[1]} ({pipeline_hz:g} Hz) is too slow for the {SmoothingConfig().window_s:g} s "
+                         f"smoothing window, which needs {MIN_WINDOW_FRAMES} frames: at least {slowest:g} Hz")
     if pipeline_hz > physics_hz:
         raise InputError(f"{names[1]} ({pipeline_hz:g} Hz) cannot exceed {names[0]} ({physics_hz:g} Hz): "
                          "the pipeline runs on the physics' steps")

@@ -77,6 +77,8 @@ class CellEnv:
                                             camera_height=cfg.camera_height_px,
                                             connection_mode=cfg.connection_mode), cfg.video)
         self.human = ScriptedHuman(self.world, self.script, build=self.scenario.build)
+        if self._sensors is not None:  # a suite of the caller's: each run starts it afresh
+            self._sensors.reset()
         sensors = self._sensors if self._sensors is not None else SensorSuite.build(cfg.faults, seeds["faults"])
         check_targets(sensors.faults, self.world.skin.sensor_names)
         self.sensors = sensors
@@ -167,6 +169,8 @@ class CellEnv:
         self.refused_frames += int(input_failed)
         if compliant is None:
             compliant = arm_compliant(self.case, estimate.intentional, bool(touched), not input_failed)
+        elif compliant and self.case.safety_stop and input_failed:
+            compliant = False  # a policy of the caller's does not yield on a failed input either
         if compliant and self._watchdog_due(self.world.t, estimate.valid):
             # the watchdog would stiffen the arm before the next physics step: decide so here,
             # so the record says what the arm does (and no stiff -> compliant -> stiff flicker)

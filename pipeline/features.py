@@ -72,6 +72,8 @@ class FeatureConfig:
         if not self.speed_baseline_s >= 0:
             raise ValueError(f"FeatureConfig.speed_baseline_s must be >= 0, got {self.speed_baseline_s}")
         names = tuple(str(n) for n in self.poi_names)
+        if not names:  # no point to attend to: a frame without any gaze would have been valid
+            raise ValueError("FeatureConfig.poi_names is empty: the gaze angle needs at least one point of interest")
         if len(set(names)) != len(names):
             raise ValueError(f"FeatureConfig.poi_names has duplicates: {names}")
         object.__setattr__(self, "poi_names", names)
@@ -127,7 +129,10 @@ def full_feature_names(n_sensors: int, poi_names: tuple[str, ...] = DEFAULT_POIS
 def hand_sensor_distances_m(hands: np.ndarray, sensors: np.ndarray) -> np.ndarray:
     """(2, n) Euclidean distances (m) from the hands (2 x 3: left, right) to the sensors (n x 3)."""
     diff = sensors[None, :, :] - hands[:, None, :]
-    return np.sqrt((diff * diff).sum(axis=2))
+    with np.errstate(over="ignore"):
+        distances = np.sqrt((diff * diff).sum(axis=2))
+    # a distance that overflowed is no measurement: unknown, never "far"
+    return np.where(np.isinf(distances), np.nan, distances)
 
 
 def scale_to_unit(value, maximum: float):

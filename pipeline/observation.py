@@ -15,6 +15,9 @@ NAN2 = np.full(2, np.nan)
 # it a head pixel of 1e300 put every point of interest in one direction, an angle of 0 to each:
 # "looking at the task" on a valid frame.
 MAX_PIXEL_ABS = 1e5
+# Positions (m) beyond this are no measurement either: a hand at 1e155 m overflowed the distance
+# to infinity, which read as "far" on a valid frame.
+MAX_POSITION_ABS_M = 1e6
 # Time stamps are seconds: from any start, or since 1970 (1.7e9 s). A stamp beyond 1e10 s (the year
 # 2286) is in another unit, most likely a recording's nanoseconds (1.7e18), where a 1 s window
 # would hold one frame: refused, not reinterpreted.
@@ -42,7 +45,9 @@ class Observation:
 
     Every value must be finite to be used: an infinite one is stored as NaN, unknown, so a
     sensor that reports "infinitely far" can never make a frame valid; so is a pixel coordinate
-    beyond ``MAX_PIXEL_ABS`` (1e5) in magnitude. A touch reading other than
+    beyond ``MAX_PIXEL_ABS`` (1e5) in magnitude, and a position beyond ``MAX_POSITION_ABS_M``
+    (1e6 m). Each array is copied: a caller that reuses its buffers cannot change a frame after
+    it was checked. A touch reading other than
     0 or 1 (an error code, a half-read value) is unknown too: the pads are binary.
     """
 
@@ -73,12 +78,12 @@ class Observation:
                 f"touch, got {sensors.shape}"
             )
         object.__setattr__(self, "touch", np.where((touch == 0.0) | (touch == 1.0), touch, np.nan))
-        object.__setattr__(self, "sensor_positions", _unknown_if_infinite(sensors))
+        object.__setattr__(self, "sensor_positions", _unknown_if_implausible_m(sensors))
         for name, size in (("hand_left", 3), ("hand_right", 3), ("head_px", 2), ("gaze_px", 2)):
             value = _array(f"Observation.{name}", getattr(self, name)).reshape(-1)
             if value.size != size:
                 raise ValueError(f"Observation.{name} must have {size} values, got {value.size}")
-            known = _unknown_if_implausible_px if name.endswith("_px") else _unknown_if_infinite
+            known = _unknown_if_implausible_px if name.endswith("_px") else _unknown_if_implausible_m
             object.__setattr__(self, name, known(value))
         if not isinstance(self.poi_px, Mapping):
             raise ValueError(f"Observation.poi_px must map names to (2,) pixels, got {type(self.poi_px).__name__}")
@@ -109,9 +114,10 @@ def _number(name: str, value) -> float:
 
 
 def _array(name: str, value) -> np.ndarray:
-    """``value`` as a float array, or a ValueError naming the field (not numpy's own words)."""
+    """``value`` as a float array of its own (a copy), or a ValueError naming the field (not
+    numpy's own words)."""
     try:
-        return np.asarray(value, dtype=float)
+        return np.array(value, dtype=float)
     except (TypeError, ValueError, OverflowError) as exc:
         raise ValueError(f"{name} must be numbers of one shape, got {value!r:.80} ({exc})") from None
 
@@ -123,7 +129,8 @@ def _unknown_if_implausible_px(values: np.ndarray) -> np.ndarray:
     return np.where(far, np.nan, values) if far.any() else values
 
 
-def _unknown_if_infinite(values: np.ndarray) -> np.ndarray:
-    if np.isinf(values).any():
-        return np.where(np.isinf(values), np.nan, values)
-    return values
+def _unknown_if_implausible_m(values: np.ndarray) -> np.ndarray:
+    """Positions: NaN where infinite or beyond ``MAX_POSITION_ABS_M`` (NaN stays NaN)."""
+    with np.errstate(invalid="ignore"):
+        far = ~(np.abs(values) <= MAX_POSITION_ABS_M) & ~np.isnan(values)
+    return np.where(far, np.nan, values) if far.any() else values

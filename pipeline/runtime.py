@@ -15,6 +15,7 @@ caller's loop, which must then decide stiff. Whether the arm yields is
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -133,11 +134,21 @@ class IntentionRecognizer:
         # ablation on a touch with both hands unseen read a finite gaze angle (the hands' POIs
         # gated off) and said intentional. Without them (HP-only) its own columns decide.
         valid = features.valid if self.feature_set.gating else bool(np.isfinite(x).all())
-        raw = int(self._predict_one(x)) if valid else 0
+        raw = classifier_label(self._predict_one(x)) if valid else 0
         smoothed = self.smoother.update(features.t, raw)
         problem = "" if valid else unknown_inputs(features.reduced if self.feature_set.gating else x,
                                                   self._checked_names)
         return IntentionEstimate(features.t, features, raw, smoothed.mean, smoothed.intentional, valid, problem)
+
+
+def classifier_label(value) -> int:
+    """The classifier's output as the label 0 or 1. Anything else (1.7 from a regressor, NaN, a
+    string, an array) raises, and the frame is refused: ``int(1.7)`` would have said 1, yield."""
+    if isinstance(value, (bool, np.bool_)):
+        return int(value)
+    if isinstance(value, numbers.Real) and (value == 0 or value == 1):
+        return int(value)
+    raise ValueError(f"the classifier returned {value!r:.40}, not a label 0 or 1")
 
 
 def unknown_inputs(values, names) -> str:

@@ -8,9 +8,10 @@ Fail-safe, where this project departs from a plain frame mean:
 
 - a frame whose classifier output is missing or not finite counts as 0 (unintentional);
 - history the window does not have counts as 0: the mean is taken over at least as many frames
-  as a full window holds at the pipeline's rate (the median of its recent frame intervals), so
-  no single frame decides, neither at the start (a lone first frame gives a mean of 0) nor after
-  a gap in the stream (a camera down for a while, a caller that skipped frames);
+  as a full window holds at the pipeline's rate (the median of its recent frame intervals), and
+  over at least ``MIN_WINDOW_FRAMES`` (3), so no single frame decides, neither at the start (a
+  lone first frame gives a mean of 0), nor after a gap in the stream (a camera down for a while,
+  a caller that skipped frames), nor in a stream too slow to fill a window;
 - intentional needs a mean strictly above the threshold: a tie (5 of 10 frames) is doubt, and
   doubt keeps the arm stiff.
 """
@@ -31,6 +32,10 @@ _TIME_TOLERANCE_ULPS = 8
 # The pipeline's rate is the median of this many recent frame intervals: a gap does not move it,
 # a lasting change of rate does within a few seconds.
 _RATE_INTERVALS = 16
+# The mean is never over fewer frames than this: below 3 frames a window (a stream slower than
+# 3 Hz for a 1 s window) the window would hold one frame, and one attentive frame after eight
+# distracted ones would have decided alone. Such a stream is never intentional: stiff.
+MIN_WINDOW_FRAMES = 3
 
 
 @dataclass(frozen=True)
@@ -105,7 +110,7 @@ class MovingWindowSmoother:
         period_s = statistics.median(self._intervals)
         # frames at t, t - p, t - 2p, ... inside (t - w, t]; the slack absorbs the rounding of
         # stamps since 1970 (10 frames a second read 1 s / 0.0999998 s = 10.00002 there)
-        return max(n, math.ceil(self.config.window_s / period_s - 1e-4))
+        return max(n, MIN_WINDOW_FRAMES, math.ceil(self.config.window_s / period_s - 1e-4))
 
 
 def _is_one(raw) -> bool:

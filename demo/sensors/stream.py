@@ -6,6 +6,7 @@ what comes out, or nothing (``None``: the reading was lost).
 """
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass, field, replace
 from typing import Any, Sequence
@@ -100,7 +101,13 @@ class SensorSuite:
 
     @classmethod
     def build(cls, faults: Sequence[Fault] = (), seed: int = 0) -> SensorSuite:
+        """A suite of fresh copies of ``faults``: a fault keeps state (a frozen frame, a delay
+        queue, a dead bus's last values), and a run that shared it with the run before would
+        start from that run's readings, stamped in what is now the future."""
         seeds = np.random.SeedSequence(seed).spawn(len(STREAMS))
+        faults = [copy.deepcopy(f) for f in faults]
+        for fault in faults:
+            fault.reset()
         return cls({s: SensorChain(s, [f for f in faults if f.stream == s], np.random.default_rng(ss))
                     for s, ss in zip(STREAMS, seeds)})
 

@@ -139,6 +139,8 @@ CASES = [
     # the pipeline runs on the physics' steps: faster was the physics' rate, silently
     (["dataset", "--episodes", "2", "--pipeline-hz", "300", "--out", "{dir}/d.csv"],
      "--pipeline-hz (300 Hz) cannot exceed --physics-hz (250 Hz)"),
+    (["dataset", "--episodes", "2", "--pipeline-hz", "1", "--out", "{dir}/d.csv"],
+     "--pipeline-hz (1 Hz) is too slow for the 1 s smoothing window, which needs 3 frames: at least 3 Hz"),
     (["dataset", "--episodes", "2", "--physics-hz", "inf", "--out", "{dir}/d.csv"], "--physics-hz must be a finite number"),
     # run's --fault is no abbreviation of sweep's --faults (other semantics: one sweep per fault)
     (["sweep", "--episodes", "1", "--fault", "camera_freeze", "--out", "{dir}/sw"], "a sweep takes --faults LIST"),

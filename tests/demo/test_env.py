@@ -163,6 +163,8 @@ def test_video_frames_are_one_over_fps_apart_whatever_the_physics_rate():
     (dict(physics_hz=250.0, pipeline_hz=2000.0), "CaseConfig.pipeline_hz (2000 Hz) cannot exceed CaseConfig.physics_hz"),
     (dict(pipeline_hz=math.inf), "CaseConfig.pipeline_hz must be a finite number > 0"),
     (dict(physics_hz=0.0), "CaseConfig.physics_hz must be a finite number > 0"),
+    # below 3 Hz the 1 s window never holds the 3 frames a decision needs: the arm never yields
+    (dict(pipeline_hz=2.0), "CaseConfig.pipeline_hz (2 Hz) is too slow for the 1 s smoothing window"),
 ])
 def test_a_case_refuses_rates_it_cannot_run(rates, message):
     # a pipeline faster than the physics ran at the physics' rate without a word

@@ -313,3 +313,34 @@ def test_a_lost_pad_reading_is_unknown_not_untouched():
         records, _ = run_with_modes(env)
     lost = [r for r in records if 0.2 <= r.t < 0.5 - 1e-9]   # nothing captured 0.5 s ago yet
     assert lost and all(np.isnan(r.gamma) and not r.valid and r.problem == "no pad reading" for r in lost)
+
+
+def test_a_faults_state_does_not_carry_over_into_the_next_run():
+    """A dead bus holds its last readings, a freeze its frame, a delay its queue. Shared with the
+    run before, the next run started from that run's readings, stamped in what was now the
+    future, so they passed as fresh: Case 2 yielded from 0.2 s with nobody touching it."""
+    config = CaseConfig(video=None, progress=False, physics_hz=250.0, case=Case.SAFETY_OFF,
+                        faults=(parse_fault("arm_bus_dead:right@0-3"),))
+    runs = []
+    with CellEnv(GUIDE, config) as env:
+        for _ in range(2):
+            runs.append(frames(env))
+    with CellEnv(GUIDE, config) as env:  # a new env from the same config: the same faults
+        runs.append(frames(env))
+    key = [[(r.t, r.stiffness, r.gamma if r.gamma == r.gamma else None) for r in records] for records in runs]
+    assert key[1] == key[0] and key[2] == key[0]
+    assert all(r.stiffness == "stiff" for r in runs[1] if r.t < 1.4)  # nobody touches it yet
+
+
+def test_a_policy_that_asks_to_yield_on_a_failed_camera_input_gets_a_stiff_arm():
+    with env_with(AlwaysIntentional(), faults=(parse_fault("camera_freeze@2.5-3.5"),)) as env:
+        env.reset()
+        records = []
+        terminated = False
+        while not terminated:
+            _, _, terminated, _, info = env.step(compliant=True)
+            records.append(info["record"])
+        refused = env.refused_frames
+    frozen = [r for r in records if 2.5 <= r.t < 3.5 and "seen before" in r.problem]
+    assert frozen and refused >= len(frozen) and all(r.stiffness == "stiff" for r in frozen)
+    assert any(r.stiffness == "compliant" for r in records if 2.0 <= r.t < 2.5)  # the override elsewhere

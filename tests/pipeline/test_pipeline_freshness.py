@@ -62,3 +62,23 @@ def test_implausible_stamps_never_raise_through_the_fail_safe_path():
     assert rec.refuse(1e16, "x").intentional is False and rec.smoother.last_t is None  # not in the window
     with pytest.raises(ValueError, match="must be in seconds"):
         MovingWindowSmoother().update(1.6262042815e18, 1)
+
+
+def test_a_reading_captured_after_now_is_refused():
+    # a clock ahead, or a stamp from another clock: a bus that stopped refreshing would look fresh
+    check = FreshnessCheck("camera frame", max_age_s=0.5)
+    assert check.refusal(2, capture_t=110.0, now=10.0).startswith("camera frame captured 100 s after now")
+    assert "after now" in check.refusal(2, capture_t=math.inf, now=10.0)
+    assert check.refusal(2, capture_t=10.0 + 1e-9, now=10.0) == ""  # rounding of one clock is no skew
+    np.testing.assert_array_equal(stale([100.0, 10.0, np.nan, -np.inf, np.inf], now=10.0, max_age_s=0.8),
+                                  [True, False, True, True, True])
+
+
+@pytest.mark.parametrize("seq", [math.nan, None, "7", 5.5, True, math.inf])
+def test_a_sequence_number_that_is_not_a_whole_number_is_refused(seq):
+    check = FreshnessCheck("camera frame", max_age_s=0.5)
+    check.used(5)
+    assert "not a whole number" in check.refusal(seq, capture_t=10.0, now=10.1)
+    with pytest.raises(ValueError, match="whole number"):
+        check.used(seq)
+    assert check.refusal(np.int64(6), 10.0, 10.1) == "" and check.refusal(6.0, 10.0, 10.1) == ""

@@ -255,3 +255,53 @@ def test_a_frame_without_gaze_does_not_cost_the_next_one():
     first, lost, after = (ex.update(observation(0.0)), ex.update(observation(0.25, gaze=(np.nan, np.nan))),
                           ex.update(observation(0.5)))
     assert first.valid and not lost.valid and after.valid and after.alpha_dot == 0.0
+
+
+class Returns:
+    """A classifier that answers one value, whatever it is shown (a regressor, a bad wrapper)."""
+
+    def __init__(self, value):
+        self.value = value
+
+    def predict_one(self, x):
+        return self.value
+
+
+@pytest.mark.parametrize("value", [1.7, 1.0000001, np.float64(1.9), -1, 0.5, np.nan, "1", np.array([1])])
+def test_a_classifier_output_that_is_not_a_label_is_refused(value):
+    # int(1.7) is 1: a regressor's score would have yielded
+    rec = IntentionRecognizer(Returns(value), "all", None)
+    out = [rec.update(observation(0.25 * i)) for i in range(12)]
+    assert all(not o.intentional and not o.valid and o.raw == 0 for o in out)
+    assert "not a label 0 or 1" in out[-1].problem
+
+
+@pytest.mark.parametrize("value", [1, 1.0, np.int64(1), np.float32(1.0), True, np.True_])
+def test_a_classifier_label_one_in_any_numeric_type_is_one(value):
+    rec = IntentionRecognizer(Returns(value), "all", None)
+    assert [rec.update(observation(0.25 * i)) for i in range(8)][-1].intentional
+
+
+def test_an_observation_keeps_its_own_copy_of_the_callers_arrays():
+    # a robot loop that reuses its buffers wrote 1e300 into the head pixel after the frame was
+    # checked: a valid frame with alpha' = 0 each time, and the arm yielded to a distracted user
+    head, gaze, hand = np.array(HEAD), np.array(AWAY), TOUCHING.copy()
+    obs = Observation(1.0, np.array((1.0, 0.0)), SENSORS, hand, ELSEWHERE, head, gaze, POIS)
+    head[0], gaze[0], hand[0] = 1e300, 0.0, 50.0
+    assert obs.head_px[0] == HEAD[0] and obs.gaze_px[0] == AWAY[0] and obs.hand_left[0] == TOUCHING[0]
+    assert not any(np.shares_memory(getattr(obs, f), b) for f, b in (("head_px", head), ("gaze_px", gaze)))
+
+
+def test_a_hand_too_far_to_be_measured_is_unknown_not_far():
+    # 1e155 m squared overflows: the distance was infinite, "far", on a valid frame
+    rec = IntentionRecognizer(Returns(0), "all", None)
+    estimate = rec.update(observation(0.0, left=np.array([1e155, 0.0, 1.0])))
+    assert not estimate.valid and np.isnan(estimate.features.reduced[1])
+    assert np.isnan(Observation(0.0, np.array((1.0, 0.0)), np.array([[2e6, 0, 0], [0, 0, 0]]),
+                                TOUCHING, ELSEWHERE).sensor_positions[0, 0])
+
+
+def test_a_recognizer_without_points_of_interest_is_refused():
+    # with none, a frame without any gaze estimate was valid (alpha' = 1), and yielded to a trusting model
+    with pytest.raises(ValueError, match="poi_names is empty"):
+        IntentionRecognizer(Returns(1), "all", None, poi_names=())

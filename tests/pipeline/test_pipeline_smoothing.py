@@ -23,7 +23,7 @@ def test_window_is_by_time_not_frame_count():
 def test_frame_exactly_one_window_old_is_out():
     smoother = MovingWindowSmoother()
     smoother.update(0.0, 1)
-    assert smoother.update(0.9, 0).mean == 0.5
+    assert smoother.update(0.9, 0).mean == pytest.approx(1 / 3)  # never over fewer than 3 frames
     assert smoother.update(1.0, 0).mean == 0.0  # t = 0.0 is one window old
 
 
@@ -111,3 +111,18 @@ def test_the_window_is_the_same_with_stamps_since_1970(t0):
     ten_hz = MovingWindowSmoother()
     means = [ten_hz.update(t0 + 0.1 * i, 1 if i < 20 else 0).mean for i in range(21)]
     assert means[-1] == pytest.approx(0.9)  # 10 frames in (t - 1 s, t], not 11
+
+
+def test_a_stream_too_slow_to_fill_the_window_is_never_decided_by_one_frame():
+    # eight distracted frames 1.1 s apart, then one attentive one: alone in its window, it
+    # would have made the mean 1
+    smoother = MovingWindowSmoother()
+    for k in range(20):
+        smoother.update(0.1 * k, 0)
+    for k in range(8):
+        smoother.update(2.0 + 1.1 * k, 0)
+    out = smoother.update(2.0 + 1.1 * 8, 1)
+    assert out.mean == pytest.approx(1 / 3) and out.intentional is False
+    # at 2 Hz the window holds 2 frames: both must be ones (2 of 3)
+    means, intentional = smooth_series([0.5 * k for k in range(6)], [0, 0, 1, 0, 1, 1])
+    assert intentional == [False] * 5 + [True] and means[-1] == pytest.approx(2 / 3)
