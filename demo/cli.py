@@ -10,8 +10,9 @@ import argparse
 import importlib
 import signal
 import sys
+import warnings
 
-from demo.runs.pool import Interrupted
+from demo.runs.pool import Interrupted, plain_warnings
 from pipeline.errors import USER_ERRORS
 
 SUBCOMMANDS = {
@@ -65,6 +66,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return 2
     module = importlib.import_module(f"demo.commands.{args.command}")
+    shown_before = plain_warnings()
     global _terminated
     _terminated = False
     previous = signal.signal(signal.SIGTERM, _stop_like_ctrl_c)
@@ -83,6 +85,7 @@ def main(argv: list[str] | None = None) -> int:
         return 143 if _terminated else 130
     finally:
         signal.signal(signal.SIGTERM, previous)
+        warnings.showwarning = shown_before
 
 
 if __name__ == "__main__":

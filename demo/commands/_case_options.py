@@ -52,7 +52,8 @@ def check_case_options(args, scenarios=()) -> CaseOptions:
     faults = parse_faults(args.fault)
     check_fault_windows(faults, scenarios, args.seed)
     faults = tuple(f.spec for f in faults)
-    out = output_dir(prepare_output_folder(args.out, args.overwrite), "--out")
+    names = [s.name for s in scenarios if hasattr(s, "name")]
+    out = output_dir(prepare_output_folder(args.out, args.overwrite, names), "--out")
     return CaseOptions(out, args.seed, None if train_data is None else str(train_data),
                        None if model_file is None else str(model_file), faults, not args.no_video)
 

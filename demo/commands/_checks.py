@@ -12,13 +12,60 @@ from pathlib import Path
 from pipeline.errors import InputError, MissingInputError
 
 
-def output_file(path, option: str) -> Path:
-    """A file the command will write: not a folder, in a folder that exists and takes files."""
+def output_file(path, option: str, inputs=(), dataset_output: bool = False) -> Path:
+    """A file the command will write: not a folder, in a folder that exists and takes files, and
+    nothing that writing it would lose:
+
+    - not one of the command's own inputs (``inputs``: (option, path) pairs; None paths skipped):
+      ``train --data d.csv --out d.csv`` replaced the data with the model;
+    - not a dataset CSV (rows of six numbers: the paper's files are not shipped, a student who
+      overwrote one had to fetch it again), unless the command writes datasets
+      (``dataset_output``); then an existing file must be one it wrote (``NAME.recipe.json``
+      beside it: made again, or resumed).
+    """
     path = Path(path)
     if path.is_dir():
         raise InputError(f"{option} {path}: is a folder, expected a file name")
+    for other_option, other in inputs:
+        if other is not None and _same_file(path, Path(other)):
+            raise InputError(f"{option} {path}: is also the command's input ({other_option}); writing it would "
+                             "lose that: choose another file")
+    if path.is_file():
+        if dataset_output:
+            from demo.dataset.generation import recipe_path
+
+            if not recipe_path(path).is_file():
+                raise InputError(f"{option} {path}: exists and was not written by phri-demo dataset (no "
+                                 f"{recipe_path(path).name} beside it): choose another name, or remove it first")
+        elif looks_like_dataset(path):
+            raise InputError(f"{option} {path}: is a dataset CSV (rows of six numbers); this command does not "
+                             "write over one: choose another file")
     _writable_folder(path.parent if str(path.parent) else Path("."), f"{option} {path}")
     return path
+
+
+def looks_like_dataset(path: Path) -> bool:
+    """The first line is six comma-separated numbers: the paper's CSV layout (features, label)."""
+    try:
+        with open(path, encoding="utf-8", errors="replace") as f:
+            first = f.readline(4096)
+    except OSError:
+        return False
+    fields = first.strip().split(",")
+    if len(fields) != 6:
+        return False
+    try:
+        [float(v) for v in fields]
+    except ValueError:
+        return False
+    return True
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    try:
+        return a.exists() and b.exists() and os.path.samefile(a, b)
+    except OSError:
+        return False
 
 
 def output_dir(path, option: str) -> Path:

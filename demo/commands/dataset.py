@@ -43,7 +43,7 @@ def run(args) -> int:
     positive(args.jobs, "--jobs")
     check_rates(args.physics_hz, args.pipeline_hz, ("--physics-hz", "--pipeline-hz"))
     non_negative_int(args.seed, "--seed")
-    output_file(args.out, "--out")
+    output_file(args.out, "--out", dataset_output=True)
 
     config = GenerationConfig(episodes=args.episodes, seconds=args.seconds, seed=args.seed,
                               physics_hz=args.physics_hz, pipeline_hz=args.pipeline_hz)

@@ -18,7 +18,8 @@ def add_arguments(parser) -> None:
     parser.add_argument("--train", default=None, help="training CSV in the paper's layout, or 'default' "
                         "(not with a model file)")
     parser.add_argument("--test", type=Path, default=None,
-                        help="test CSV (default: 5-fold cross-validation on the training data)")
+                        help="test CSV, or 'default' (the committed synthetic data); without it, 5-fold "
+                             "cross-validation on the training data")
     parser.add_argument("--model", default="knn11", metavar="{svm,nn,knn11,knn51} or FILE",
                         help="the classifier to train (default knn11), or a model file written by "
                         "`phri-demo train` to evaluate on --test as it is")
@@ -41,7 +42,8 @@ def run(args) -> int:
     from pipeline.model_io import check_trainable
 
     if args.json is not None:
-        output_file(args.json, "--json")
+        output_file(args.json, "--json", inputs=(("--train", args.train), ("--test", args.test),
+                                                 ("--model", args.model)))
     features = FeatureSet.parse(args.features if args.features is not None else "all")
     if args.model not in MODEL_NAMES:
         return _eval_model_file(args)
@@ -53,9 +55,10 @@ def run(args) -> int:
     if args.test is not None:
         if args.grouped:
             raise InputError("--grouped applies to cross-validation; leave out --test to use it")
-        test = read_dataset(dataset_file(args.test, "--test"), sidecar=False)
+        test_path = resolve_training_csv(dataset_file(args.test, "--test"))
+        test = read_dataset(test_path, sidecar=False)
         pred = make_pipeline(args.model, features).fit(train.X, train.y).predict(test.X)
-        counts, y_true, protocol = confusion(test.y, pred), test.y, f"trained on {train_path.name}, tested on {args.test.name}"
+        counts, y_true, protocol = confusion(test.y, pred), test.y, f"trained on {train_path.name}, tested on {test_path.name}"
     else:
         if args.grouped and train.episodes is None:
             raise InputError(f"--grouped needs episode ids: {train_path} has no sidecar file")
@@ -66,7 +69,7 @@ def run(args) -> int:
         protocol = f"5-fold cross-validation on {train_path.name} ({'episode-grouped' if args.grouped else 'frame-shuffled'} folds)"
 
     result = {"model": args.model, "features": features.name, "train": train_path.name,
-              "test": args.test.name if args.test else None,
+              "test": test_path.name if args.test else None,
               "folds": None if args.test else ("grouped" if args.grouped else "shuffled"),
               "frames": int(len(y_true)), **counts.metrics()}
     _report(args, result, counts, protocol, features.name)
@@ -75,6 +78,7 @@ def run(args) -> int:
 
 def _eval_model_file(args) -> int:
     """A trained model file's classifier on --test, with the features it was trained on."""
+    from demo.classifier import resolve_training_csv
     from demo.commands._checks import dataset_file, input_file
     from pipeline.datasets import read_dataset
     from pipeline.evaluation import confusion
@@ -85,13 +89,14 @@ def _eval_model_file(args) -> int:
                          "--train or --grouped (models: svm, nn, knn11, knn51)")
     path = input_file(args.model, "--model")
     model = load_model(path, args.features)  # a --features other than the model's is refused, not ignored
-    test = read_dataset(dataset_file(args.test, "--test"), sidecar=False)
+    test_path = resolve_training_csv(dataset_file(args.test, "--test"))
+    test = read_dataset(test_path, sidecar=False)
     pred = model.classifier.predict(model.feature_set.select(test.X))
     counts = confusion(test.y, pred)
     result = {"model": model.model, "features": model.feature_set.name, "train": model.training_data.get("name"),
-              "model_file": path.name, "test": args.test.name, "folds": None, "frames": int(len(test.y)),
+              "model_file": path.name, "test": test_path.name, "folds": None, "frames": int(len(test.y)),
               **counts.metrics()}
-    _report(args, result, counts, f"model file {path.name}, tested on {args.test.name}",
+    _report(args, result, counts, f"model file {path.name}, tested on {test_path.name}",
             model.feature_set.name)
     return 0
 

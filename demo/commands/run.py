@@ -26,17 +26,22 @@ def run(args) -> int:
     from demo.recording.report_page import write_report_page
     from demo.runs.cases import CaseJob, run_one_case
     from demo.runs.comparison import write_comparison
-    from demo.runs.outputs import write_run_json
-    from demo.runs.pool import interruptible
+    from demo.runs.outputs import mark_stopped, write_run_json
+    from demo.runs.pool import Interrupted, interruptible
 
     scenario = scenarios.load(args.scenario, in_cell=True)
     options = check_case_options(args, [scenario])
     case = Case.from_switch(args.safety)
     write_run_json(options.out, scenarios=[scenario.name], cases=[case.file_stem], **run_json_fields(options))
-    with interruptible():
-        name, stem, summary, events = run_one_case(CaseJob(
-            args.scenario, case, options.out, options.seed, options.train_data, video=options.video,
-            faults=options.faults, model_file=options.model_file))
+    try:
+        with interruptible():
+            name, stem, summary, events = run_one_case(CaseJob(
+                args.scenario, case, options.out, options.seed, options.train_data, video=options.video,
+                faults=options.faults, model_file=options.model_file))
+    except Interrupted as stop:  # as compare does: the folder says the case did not finish
+        write_report_page(options.out, {}, [scenario], stopped=stop.signal_name)
+        mark_stopped(options.out, stop.signal_name)
+        raise
     write_comparison(options.out, args.scenario, events)
     both = {name: {stem: summary}}
     write_summary(options.out / name / "summary.json", both)

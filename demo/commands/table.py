@@ -87,11 +87,13 @@ def render(result, markdown: bool = False) -> str:
 
 def run(args) -> int:
     from demo.commands._checks import output_file
-    from pipeline.errors import InputError
+    from pipeline.errors import InputError, MissingInputError
     from pipeline.reproduction import reproduce_tables
 
     if args.data.is_file():
         raise InputError(f"--data {args.data}: is a file; give the folder that holds the paper's seven CSVs")
+    if not args.data.is_dir():  # before the banner: every option is checked before any work
+        raise MissingInputError(f"--data: not a directory: {args.data}")
     for option, path in (("--json", args.json), ("--markdown", args.markdown)):
         if path is not None:
             output_file(path, option)

@@ -32,7 +32,8 @@ def run(args) -> int:
 
     from demo.commands._checks import dataset_file, input_file, output_file
 
-    output_file(args.out, "--out")
+    output_file(args.out, "--out", inputs=(("--data", None if args.data == "default" else args.data),
+                                           ("--scaling", args.scaling)))
     if args.scaling is not None:
         input_file(args.scaling, "--scaling")  # a typo must not silently store placeholder constants
     path = resolve_training_csv(dataset_file(args.data, "--data"))

@@ -75,11 +75,13 @@ def _draw_case(axes, records: Sequence[FrameRecord], events: Mapping[str, float]
             ax.axvline(time, color="0.35", ls="--", lw=0.9, zorder=2)
     for start, end, name in faults:
         axes[0].annotate(name, ((start + end) / 2, 0.02), xycoords=("data", "axes fraction"), ha="center",
-                         va="bottom", fontsize=7, color=FAULT_COLOUR, clip_on=True)
+                         va="bottom", fontsize=7, color=FAULT_COLOUR, clip_on=True, parse_math=False)
     for letter, time in events.items():
         axes[0].annotate(letter, (time, 1.0), xycoords=("data", "axes fraction"), xytext=(0, 3),
-                         textcoords="offset points", ha="center", va="bottom", fontsize=11, fontweight="bold")
-    axes[0].set_title(case_title, fontsize=12, pad=18)
+                         textcoords="offset points", ha="center", va="bottom", fontsize=11, fontweight="bold",
+                         parse_math=False)
+    # a scenario's own words are shown as written: "$" in a title is no mathtext
+    axes[0].set_title(case_title, fontsize=12, pad=18, parse_math=False)
 
     ax = axes[0]
     ax.plot(t, _column(records, "d"), color="tab:blue", lw=1.6, label="d' (hand distance)")
@@ -166,7 +168,7 @@ def build_timeline_figure(
     if any(r.fault for _, records in cases for r in records):
         legend.append(Patch(facecolor="none", edgecolor=FAULT_COLOUR, hatch="//", label="sensor fault acting"))
     fig.legend(handles=legend, loc="upper right", fontsize=9, frameon=False, ncol=len(legend))
-    fig.suptitle(title, fontsize=14, x=0.02, ha="left")
+    fig.suptitle(title, fontsize=14, x=0.02, ha="left", parse_math=False)
     fig.tight_layout(rect=(0, 0, 1, 0.97))
     return fig
 

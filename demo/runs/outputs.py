@@ -48,12 +48,19 @@ def previous_outputs(out_dir: Path) -> list[Path]:
     return found
 
 
-def prepare_output_folder(out_dir: Path, overwrite: bool) -> Path:
+def prepare_output_folder(out_dir: Path, overwrite: bool, scenario_names=()) -> Path:
     """Refuse a folder with another run's outputs, or (``overwrite``) clear them; returns it.
     Only what a run or compare of this project wrote is cleared: a folder whose top-level files
-    no ``run.json`` of ours accounts for (a sweep's, a web page's) is refused even then.
+    no ``run.json`` of ours accounts for (a sweep's, a web page's) is refused even then, and so is
+    a folder ``OUT/<scenario>`` of a scenario about to run (``scenario_names``) that holds files a
+    case writes (``frames.csv``, ...) with no run of ours behind them: they are someone's own.
     (Whether it can be written is the command's check, after this.)"""
     out_dir = Path(out_dir)
+    theirs = _unaccounted_case_files(out_dir, scenario_names)
+    if theirs:
+        raise InputError(f"--out {out_dir}: {', '.join(str(p) for p in theirs[:3])} there were not written by a "
+                         "`phri-demo run` or `compare` (no run.json of theirs), and this run would replace them; "
+                         "choose another folder")
     sweep = [name for name in SWEEP_FILES if (out_dir / name).exists()]
     if sweep:
         raise InputError(f"--out {out_dir}: holds a sweep's outputs ({', '.join(sweep)}); choose another folder")
@@ -77,6 +84,19 @@ def prepare_output_folder(out_dir: Path, overwrite: bool) -> Path:
         else:
             path.unlink()
     return out_dir
+
+
+def _unaccounted_case_files(out_dir: Path, scenario_names) -> list[Path]:
+    """Files a case would write, in the folders of ``scenario_names`` under ``out_dir``, that no
+    ``run.json`` of ours there names (an earlier run's folders are handled as its outputs)."""
+    named = set(recorded_scenarios(out_dir) or ())
+    found = []
+    for name in scenario_names:
+        folder = out_dir / name
+        if name in named or not folder.is_dir() or any(folder.glob("case*_frames.csv")):
+            continue
+        found += [f for pattern in CASE_FILE_PATTERNS for f in sorted(folder.glob(pattern)) if f.is_file()]
+    return found
 
 
 def model_source(train_data: str | None, model_file: str | None) -> dict:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import multiprocessing
 import os
 import signal
+import sys
 import threading
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -25,8 +26,25 @@ class Interrupted(Exception):
         self.signal_name, self.exit_code = signal_name, exit_code
 
 
+def plain_warnings():
+    """Show warnings (a reach that falls short, a scenario's metrics that failed) as one line,
+    ``warning: ...``, above any progress bar: Python's own format adds the file, the line number
+    and the line of source that raised it, which a student takes for a traceback, and glues
+    them onto the bar. For the command line and its workers; a library user keeps Python's."""
+    import warnings
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        from tqdm import tqdm
+
+        tqdm.write(f"warning: {message}", file=file or sys.stderr)
+
+    previous, warnings.showwarning = warnings.showwarning, show
+    return previous  # to put back (the command line does, when it returns)
+
+
 def _worker_start(parent_pid: int) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    plain_warnings()
     _watch(parent_pid)
 
 

@@ -40,6 +40,11 @@ class Scenario:
         # the name is the scenario's output folder: one plain path segment
         if not isinstance(name, str) or not name.strip() or name in (".", "..") or any(c in name for c in "/\\\0"):
             raise ValueError(f"Scenario name must be a plain folder name (no '/', not '.' or '..'), got {name!r}")
+        from demo.runs.outputs import TOP_FILES
+
+        if name in TOP_FILES:  # the run folder's own files: the scenario's folder would collide with one
+            raise ValueError(f"Scenario name {name!r} is the name of a file every run writes "
+                             f"({', '.join(TOP_FILES)}); choose another")
         if not isinstance(self.build, str):
             raise ValueError(f"Scenario build must be a build's name (demo/human/builds.py), got {self.build!r}")
         object.__setattr__(self, "metrics", resolve(self.metrics))
@@ -101,6 +106,9 @@ def check(scenario, stem: str, where: str, in_cell: bool = False) -> Scenario:
         raise InputError(f"{where}: script(seed) fails: {type(exc).__name__}: {exc}") from None
     if not isinstance(script, Script):
         raise InputError(f"{where}: script(seed) must return a demo.script.Script, got {type(script).__name__}")
+    if not script.duration > 0:  # one frame at t = 0 "scored" a frame accuracy of 100 %
+        raise InputError(f"{where}: the scenario lasts {script.duration:g} s (no action takes time); "
+                         "give it a length with end_at(...)")
     late = script.beyond_end()
     if late:
         first = late[0]

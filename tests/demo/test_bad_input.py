@@ -27,6 +27,11 @@ def files(tmp_path):
     (tmp_path / "scen_dir").mkdir()
     (tmp_path / "twelve.csv").write_text("".join(f"{i % 2},0.{i % 9 + 1},0,0.2,0,{i % 2}\n" for i in range(12)))
     (tmp_path / "scenario.json").write_text("{}")
+    (tmp_path / "summary.json.py").write_text(ODD_SCENARIO.format(name="summary.json", script="", args="",
+                                                                  build="male_p50"))
+    (tmp_path / "no_length.py").write_text(ODD_SCENARIO.format(name="no_length", script="", args="", build="male_p50")
+                                           .replace(".end_at(3.0)", ""))
+    (tmp_path / "data_dir").mkdir()
     for name, script in ODD_SCRIPTS.items():  # each a scenario whose script is wrong in one name or number
         (tmp_path / f"{name}.py").write_text(ODD_SCENARIO.format(name=name, script=script, args=ODD_ARGS.get(name, ""),
                                                                  build=ODD_BUILDS.get(name, "male_p50")))
@@ -169,6 +174,18 @@ CASES = [
      "5 is beyond 1 (metres)"),
     (["gui", "--train-data", "{dir}/missing.csv"], "--train-data {dir}/missing.csv: file not found"),  # not "no display"
     (["gui", "--train-data", "{dir}/one_class.csv"], "needs both labels"),
+    # an output that would lose a file: the command's own input, or a dataset (the paper's are not shipped)
+    (["train", "--data", "{dir}/good.csv", "--out", "{dir}/good.csv"], "is also the command's input (--data)"),
+    (["eval", "--train", "{dir}/good.csv", "--json", "{dir}/good.csv"], "is also the command's input (--train)"),
+    (["eval", "--train", "{dir}/good.csv", "--json", "{dir}/twelve.csv"], "is a dataset CSV (rows of six numbers)"),
+    (["table", "--data", "{dir}/data_dir", "--markdown", "{dir}/good.csv"], "this command does not write over one"),
+    (["dataset", "--episodes", "1", "--out", "{dir}/good.csv"],
+     "exists and was not written by phri-demo dataset (no good.recipe.json beside it)"),
+    (["table", "--data", "{dir}/nothere"], "--data: not a directory"),
+    # a scenario that could not run or would collide with the run's own files
+    (["run", "{dir}/summary.json.py", "--safety", "on", "--out", "{dir}/o"],
+     "'summary.json' is the name of a file every run writes"),
+    (["run", "{dir}/no_length.py", "--safety", "on", "--out", "{dir}/o"], "the scenario lasts 0 s"),
 ]
 CASES += [(["run", f"{{dir}}/{name}.py", "--safety", "on", "--out", "{dir}/o"], message)
           for name, (_, message) in ODD.items()]
@@ -207,3 +224,27 @@ def test_options_are_never_abbreviated(capsys, tmp_path):
     with pytest.raises(SystemExit) as stop:
         cli.main(["run", "body_collision", "--safety", "on", "--out", str(tmp_path / "x"), "--no-vid"])
     assert stop.value.code == 2 and "unrecognized arguments: --no-vid" in capsys.readouterr().err
+
+
+def test_files_of_ones_own_in_a_scenarios_folder_are_not_replaced(tmp_path, capsys):
+    # the check looked at the top of --out only: OUT/body_collision/frames.csv was overwritten
+    own = tmp_path / "out" / "body_collision"
+    own.mkdir(parents=True)
+    (own / "frames.csv").write_text("important\n")
+    assert cli.main(["run", "body_collision", "--safety", "on", "--no-video", "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert "frames.csv there were not written by a `phri-demo run`" in err and "Traceback" not in err
+    assert (own / "frames.csv").read_text() == "important\n"
+    assert not (tmp_path / "out" / "run.json").exists()
+
+
+def test_the_table_checks_its_folder_before_it_announces_any_work(tmp_path, capsys):
+    assert cli.main(["table", "--data", str(tmp_path / "nothere")]) == 2
+    assert "Running" not in capsys.readouterr().err
+
+
+def test_eval_tests_a_model_on_the_default_data_by_name(tmp_path, capsys):
+    model = tmp_path / "m.json"
+    assert cli.main(["train", "--data", "default", "--out", str(model)]) == 0
+    assert cli.main(["eval", "--model", str(model), "--test", "default"]) == 0
+    assert "tested on default_train.csv" in capsys.readouterr().out

@@ -298,3 +298,20 @@ def test_the_parent_watch_never_runs_in_the_process_that_made_the_pool():
     pool.watch_parent(os.getpid())
     assert not pool._watching_parent
     assert not [t for t in threading.enumerate() if t.name == "watch-parent"]
+
+
+def test_a_run_stopped_by_ctrl_c_leaves_a_folder_that_says_so(tmp_path):
+    # compare marked its folder stopped; run left run.json and partial files that looked finished
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "demo.cli", "run", "distracted_guidance", "--safety", "on",
+                             "--no-video", "--out", str(out)], cwd=REPO, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not (out / "run.json").is_file():
+        time.sleep(0.1)
+    time.sleep(1.0)  # into the case's 20 s of simulation
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 130 and "Traceback" not in err
+    assert json.loads((out / "run.json").read_text())["stopped"] == "SIGINT"
+    assert "This run was stopped" in (out / "index.html").read_text()

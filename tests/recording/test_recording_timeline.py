@@ -86,3 +86,9 @@ def test_sensor_faults_are_hatched_and_named_in_every_panel():
     assert "sensor fault acting" in [t.get_text() for t in fig.legends[0].get_texts()]
     plain = build_timeline_figure(frames(), None, EVENTS, "plain")
     assert not any(q.get_hatch() for ax in plain.axes for q in ax.patches)
+
+
+def test_a_title_or_mark_with_dollar_signs_is_drawn_as_written(tmp_path):
+    # matplotlib read "$\alpha_$" as mathtext and raised after the whole case had been simulated
+    path = plot_timeline(frames("on"), None, {"$x_": 1.0}, tmp_path / "t.png", r"gaze $\alpha_$ test", dpi=40)
+    assert imageio.imread(path).size > 0
