@@ -10,7 +10,6 @@ import argparse
 import importlib
 import signal
 import sys
-import warnings
 
 from demo.runs.pool import Interrupted, plain_warnings
 from pipeline.errors import USER_ERRORS
@@ -66,7 +65,6 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return 2
     module = importlib.import_module(f"demo.commands.{args.command}")
-    shown_before = plain_warnings()
     global _terminated
     _terminated = False
     previous = signal.signal(signal.SIGTERM, _stop_like_ctrl_c)
@@ -85,8 +83,15 @@ def main(argv: list[str] | None = None) -> int:
         return 143 if _terminated else 130
     finally:
         signal.signal(signal.SIGTERM, previous)
-        warnings.showwarning = shown_before
+
+
+def console_main() -> int:
+    """The ``phri-demo`` command: :func:`main`, with warnings as one line above the progress bar
+    (:func:`demo.runs.pool.plain_warnings`). ``main`` itself, called from Python, leaves the
+    warnings as Python shows them (``pytest.warns``, ``catch_warnings`` and notebooks see them)."""
+    plain_warnings()
+    return main()
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(console_main())

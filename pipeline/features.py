@@ -72,8 +72,6 @@ class FeatureConfig:
         if not self.speed_baseline_s >= 0:
             raise ValueError(f"FeatureConfig.speed_baseline_s must be >= 0, got {self.speed_baseline_s}")
         names = tuple(str(n) for n in self.poi_names)
-        if not names:  # no point to attend to: a frame without any gaze would have been valid
-            raise ValueError("FeatureConfig.poi_names is empty: the gaze angle needs at least one point of interest")
         if len(set(names)) != len(names):
             raise ValueError(f"FeatureConfig.poi_names has duplicates: {names}")
         object.__setattr__(self, "poi_names", names)

@@ -69,6 +69,10 @@ class IntentionRecognizer:
         compute_full: bool = False,
     ):
         self.feature_set = FeatureSet.parse(feature_set)
+        if not tuple(poi_names) and {"GA", "GS"} & set(self.feature_set.columns):
+            # no point to attend to: a frame without any gaze estimate would have been valid
+            raise ValueError(f"IntentionRecognizer: poi_names is empty, but the features {self.feature_set.name} "
+                             "read the gaze angle, which needs at least one point of interest")
         self.classifier = classifier
         config = FeatureConfig(poi_names=tuple(poi_names), gating=self.feature_set.gating,
                                compute_full=compute_full)

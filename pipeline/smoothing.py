@@ -40,7 +40,11 @@ MIN_WINDOW_FRAMES = 3
 
 @dataclass(frozen=True)
 class SmoothingConfig:
-    """``window_s``: length of the moving window (s); intentional iff the mean > ``threshold``."""
+    """``window_s``: length of the moving window (s); intentional iff the mean > ``threshold``.
+    The mean is never over fewer than ``MIN_WINDOW_FRAMES`` (3) frames: a window that holds fewer
+    at the pipeline's rate (0.5 s at 4 Hz: 2) reaches at most 2/3, so with a threshold of 2/3 or
+    more it never says intentional. The cases' rate check (``demo.case.check_rates``) assumes the
+    default 1 s window."""
 
     window_s: float = 1.0
     threshold: float = 0.5

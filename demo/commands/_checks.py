@@ -27,14 +27,21 @@ def output_file(path, option: str, inputs=(), dataset_output: bool = False) -> P
     if path.is_dir():
         raise InputError(f"{option} {path}: is a folder, expected a file name")
     for other_option, other in inputs:
-        if other is not None and _same_file(path, Path(other)):
-            raise InputError(f"{option} {path}: is also the command's input ({other_option}); writing it would "
-                             "lose that: choose another file")
+        if other is None:
+            continue
+        # a dataset's companions (its scaling, sidecar, recipe) are read with it, or belong to it
+        for kept in (Path(other), *_companions(Path(other))):
+            if _same_file(path, kept):
+                what = other_option if kept == Path(other) else f"{other_option}'s {kept.name}"
+                raise InputError(f"{option} {path}: is also the command's input ({what}); writing it would "
+                                 "lose that: choose another file")
     if path.is_file():
         if dataset_output:
+            from demo.dataset.checkpoints import checkpoint_dir
             from demo.dataset.generation import recipe_path
 
-            if not recipe_path(path).is_file():
+            # its recipe says this command wrote it; its episodes folder, that a run stopped while writing
+            if not (recipe_path(path).is_file() or checkpoint_dir(path).is_dir()):
                 raise InputError(f"{option} {path}: exists and was not written by phri-demo dataset (no "
                                  f"{recipe_path(path).name} beside it): choose another name, or remove it first")
         elif looks_like_dataset(path):
@@ -59,6 +66,14 @@ def looks_like_dataset(path: Path) -> bool:
     except ValueError:
         return False
     return True
+
+
+def _companions(path: Path) -> list[Path]:
+    from pipeline.datasets import companion_path
+
+    if not path.name.endswith(".csv"):
+        return []
+    return [companion_path(path, s) for s in (".scaling.json", ".sidecar.csv", ".recipe.json", ".full.npz")]
 
 
 def _same_file(a: Path, b: Path) -> bool:

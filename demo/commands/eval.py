@@ -42,7 +42,10 @@ def run(args) -> int:
     from pipeline.model_io import check_trainable
 
     if args.json is not None:
-        output_file(args.json, "--json", inputs=(("--train", args.train), ("--test", args.test),
+        from demo.classifier import DEFAULT_TRAIN_CSV
+
+        named = lambda v: DEFAULT_TRAIN_CSV if v is not None and str(v) == "default" else v  # noqa: E731
+        output_file(args.json, "--json", inputs=(("--train", named(args.train)), ("--test", named(args.test)),
                                                  ("--model", args.model)))
     features = FeatureSet.parse(args.features if args.features is not None else "all")
     if args.model not in MODEL_NAMES:

@@ -39,7 +39,7 @@ def run(args) -> int:
                 args.scenario, case, options.out, options.seed, options.train_data, video=options.video,
                 faults=options.faults, model_file=options.model_file))
     except Interrupted as stop:  # as compare does: the folder says the case did not finish
-        write_report_page(options.out, {}, [scenario], stopped=stop.signal_name)
+        write_report_page(options.out, {}, [scenario], paired=False, stopped=stop.signal_name)
         mark_stopped(options.out, stop.signal_name)
         raise
     write_comparison(options.out, args.scenario, events)

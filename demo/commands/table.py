@@ -87,16 +87,16 @@ def render(result, markdown: bool = False) -> str:
 
 def run(args) -> int:
     from demo.commands._checks import output_file
-    from pipeline.errors import InputError, MissingInputError
-    from pipeline.reproduction import reproduce_tables
+    from pipeline.errors import InputError
+    from pipeline.reproduction import find_paper_files, reproduce_tables
 
     if args.data.is_file():
         raise InputError(f"--data {args.data}: is a file; give the folder that holds the paper's seven CSVs")
-    if not args.data.is_dir():  # before the banner: every option is checked before any work
-        raise MissingInputError(f"--data: not a directory: {args.data}")
-    for option, path in (("--json", args.json), ("--markdown", args.markdown)):
-        if path is not None:
-            output_file(path, option)
+    if args.data.is_dir():  # the output checks may need the folder's files (never to be written over)
+        for option, path in (("--json", args.json), ("--markdown", args.markdown)):
+            if path is not None:
+                output_file(path, option)
+    find_paper_files(args.data)  # before the banner: every option is checked before any work
 
     def progress(message: str) -> None:
         print(f"  {message}", file=sys.stderr, flush=True)

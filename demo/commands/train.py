@@ -32,7 +32,9 @@ def run(args) -> int:
 
     from demo.commands._checks import dataset_file, input_file, output_file
 
-    output_file(args.out, "--out", inputs=(("--data", None if args.data == "default" else args.data),
+    from demo.classifier import DEFAULT_TRAIN_CSV as _default
+
+    output_file(args.out, "--out", inputs=(("--data", _default if args.data == "default" else args.data),
                                            ("--scaling", args.scaling)))
     if args.scaling is not None:
         input_file(args.scaling, "--scaling")  # a typo must not silently store placeholder constants

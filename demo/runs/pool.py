@@ -30,7 +30,9 @@ def plain_warnings():
     """Show warnings (a reach that falls short, a scenario's metrics that failed) as one line,
     ``warning: ...``, above any progress bar: Python's own format adds the file, the line number
     and the line of source that raised it, which a student takes for a traceback, and glues
-    them onto the bar. For the command line and its workers; a library user keeps Python's."""
+    them onto the bar. For the command line (``phri-demo``) and the worker processes of a pool
+    (whose warnings no caller's ``catch_warnings`` sees anyway); ``demo.cli.main`` called from
+    Python keeps Python's."""
     import warnings
 
     def show(message, category, filename, lineno, file=None, line=None):

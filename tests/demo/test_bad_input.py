@@ -32,6 +32,9 @@ def files(tmp_path):
     (tmp_path / "no_length.py").write_text(ODD_SCENARIO.format(name="no_length", script="", args="", build="male_p50")
                                            .replace(".end_at(3.0)", ""))
     (tmp_path / "data_dir").mkdir()
+    (tmp_path / "kept.csv").write_text((tmp_path / "good.csv").read_text())
+    (tmp_path / "kept.scaling.json").write_text("{}")  # a dataset's companions are read with it
+    (tmp_path / "kept.sidecar.csv").write_text("episode,t,ground_truth\n")
     for name, script in ODD_SCRIPTS.items():  # each a scenario whose script is wrong in one name or number
         (tmp_path / f"{name}.py").write_text(ODD_SCENARIO.format(name=name, script=script, args=ODD_ARGS.get(name, ""),
                                                                  build=ODD_BUILDS.get(name, "male_p50")))
@@ -182,6 +185,10 @@ CASES = [
     (["dataset", "--episodes", "1", "--out", "{dir}/good.csv"],
      "exists and was not written by phri-demo dataset (no good.recipe.json beside it)"),
     (["table", "--data", "{dir}/nothere"], "--data: not a directory"),
+    (["train", "--data", "{dir}/kept.csv", "--out", "{dir}/kept.scaling.json"],
+     "is also the command's input (--data's kept.scaling.json)"),
+    (["eval", "--train", "{dir}/kept.csv", "--grouped", "--json", "{dir}/kept.sidecar.csv"],
+     "is also the command's input (--train's kept.sidecar.csv)"),
     # a scenario that could not run or would collide with the run's own files
     (["run", "{dir}/summary.json.py", "--safety", "on", "--out", "{dir}/o"],
      "'summary.json' is the name of a file every run writes"),
@@ -238,9 +245,23 @@ def test_files_of_ones_own_in_a_scenarios_folder_are_not_replaced(tmp_path, caps
     assert not (tmp_path / "out" / "run.json").exists()
 
 
-def test_the_table_checks_its_folder_before_it_announces_any_work(tmp_path, capsys):
-    assert cli.main(["table", "--data", str(tmp_path / "nothere")]) == 2
+@pytest.mark.parametrize("folder", ["nothere", "empty"])
+def test_the_table_checks_its_folder_before_it_announces_any_work(tmp_path, capsys, folder):
+    (tmp_path / "empty").mkdir()
+    assert cli.main(["table", "--data", str(tmp_path / folder), "--json", str(tmp_path / "t.json")]) == 2
     assert "Running" not in capsys.readouterr().err
+
+
+def test_a_dataset_stopped_while_writing_its_files_may_be_resumed(tmp_path):
+    # the CSV is written before its recipe: a stop between them leaves the episodes folder
+    from demo.commands._checks import output_file
+    from pipeline.errors import InputError
+
+    (tmp_path / "d.csv").write_text("0,1,1,1,0,0\n")
+    with pytest.raises(InputError, match="was not written by phri-demo dataset"):
+        output_file(tmp_path / "d.csv", "--out", dataset_output=True)
+    (tmp_path / "d.episodes").mkdir()
+    assert output_file(tmp_path / "d.csv", "--out", dataset_output=True) == tmp_path / "d.csv"
 
 
 def test_eval_tests_a_model_on_the_default_data_by_name(tmp_path, capsys):

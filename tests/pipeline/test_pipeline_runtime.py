@@ -305,3 +305,7 @@ def test_a_recognizer_without_points_of_interest_is_refused():
     # with none, a frame without any gaze estimate was valid (alpha' = 1), and yielded to a trusting model
     with pytest.raises(ValueError, match="poi_names is empty"):
         IntentionRecognizer(Returns(1), "all", None, poi_names=())
+    # a robot without a gaze tracker: features that do not read the gaze need no points
+    rec = IntentionRecognizer(Returns(1), "TS+HP+HS", None, poi_names=())
+    out = [rec.update(Observation(0.25 * i, np.array((1.0, 0.0)), SENSORS, TOUCHING, ELSEWHERE)) for i in range(6)]
+    assert out[-1].valid and out[-1].intentional
