@@ -17,7 +17,8 @@ from pipeline.errors import USER_ERRORS
 SUBCOMMANDS = {
     "compare": "Run both scenarios with the safety stop on and off (the default command).",
     "run": "Run one scenario in one case.",
-    "gui": "Interactive PyBullet GUI (needs a display).",
+    "gui": "Interactive PyBullet GUI (needs a display). Keys: t safety stop on/off, h look away / look back, "
+           "b bump the arm with the body, q or Esc quit.",
     "table": "Reproduce the paper's Tables I and II and McNemar's tests from the real data.",
     "train": "Train a classifier on a dataset CSV and save the model file.",
     "eval": "Train on one dataset and evaluate on another.",
@@ -70,8 +71,9 @@ def main(argv: list[str] | None = None) -> int:
     previous = signal.signal(signal.SIGTERM, _stop_like_ctrl_c)
     try:
         code = int(module.run(args) or 0)
-        # a sweep stopped by SIGTERM writes its summary and says 130, as for Ctrl-C
-        return 143 if _terminated and code == 130 else code
+        # stopped by SIGTERM: 143, whatever the command made of it (a sweep writes its summary and
+        # says 130, as for Ctrl-C; the GUI ends its session as for the quit key and says 0)
+        return 143 if _terminated and code in (0, 130) else code
     except USER_ERRORS as exc:  # the user's mistakes: one clear line; anything else is a bug and keeps its traceback
         print(f"phri-demo {args.command}: error: {exc}", file=sys.stderr)
         return 2

@@ -40,6 +40,12 @@ from pipeline.smoothing import MovingWindowSmoother
 log = logging.getLogger(__name__)
 
 
+def shown_intentional(intentional, seen) -> bool:
+    """What a label (the video's, the GUI's) shows for a frame: a frame whose camera input failed
+    is unintentional, red, whatever the window still held (the arm is stiff on it)."""
+    return bool(intentional) and not (seen is not None and seen.input_failed)
+
+
 class CellEnv:
     """The cell, the scripted person and the robot's pipeline for one case of ``scenario``.
 
@@ -190,8 +196,7 @@ class CellEnv:
         if estimate.valid:
             self._last_valid_t = t
         if self.video is not None:
-            # the label shows the decision: a frame whose input failed is unintentional, red
-            self.video.pipeline_frame(self._seen, estimate.intentional and not input_failed, record.fault)
+            self.video.pipeline_frame(self._seen, shown_intentional(estimate.intentional, self._seen), record.fault)
         return record, estimate
 
     def _failed_frame(self, exc: Exception):

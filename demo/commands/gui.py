@@ -2,8 +2,11 @@
 
     phri-demo gui [--safety on|off] [--seed N] [--train-data CSV] [--pipeline-hz HZ] [--no-real-time]
 
-Keys t (safety stop), h (look away / look back), b (bump), q (quit); see
+Keys t (safety stop), h (look away / look back), b (bump), q or Esc (quit); see
 :mod:`demo.gui.controls`. Without a display it says why on stderr and exits with status 2.
+Ctrl-C ends the session like the quit key (0); SIGTERM exits with 143. Closing the window with the
+window manager's button ends PyBullet's connection to it (status 1: PyBullet's window takes no
+polite close request); use q or Esc.
 """
 from __future__ import annotations
 

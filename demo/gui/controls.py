@@ -4,7 +4,8 @@
        off: Case 2, compliant on any touch)
     h  look away (and keep pushing toward the workpiece, the paper's D) / look back (E)
     b  bump the arm with the body (the hand lets go first, grasps again after)
-    q  quit (closing the window or Esc does too)
+    q  quit (Esc does too; closing the window with the window manager's button ends PyBullet's
+       connection to it: exit status 1)
 """
 from __future__ import annotations
 

@@ -35,9 +35,13 @@ class LiveGuidanceConfig:
     home_poi: str = "interactive_home"  # the tool tip's start: where the tool returns after D
     return_speed_m_s: float = 0.04
     return_s: float = 3.0
-    bump_stand_xy: tuple[float, float] = (1.35, -0.95)  # a bump as in ``body_collision``, from its stance
+    # a bump as in ``body_collision`` (its push and force), from a stance that reaches the arm
+    # wherever the guiding left it: from (1.35, -0.95) the torso never touched it
+    bump_stand_xy: tuple[float, float] = (1.15, -0.7)
     bump_part: str = "torso"
     bump_link: str = "right_lower_forearm"
+    bump_push_m: float = 0.15
+    bump_force_n: float = 60.0
     bump_s: float = 4.0
     walk_s: float = 1.0            # to the bump's stance and back
     release_s: float = 0.6
@@ -128,7 +132,8 @@ class LiveGuidance:
                 resume_t = grasp_t + 0.4
                 (self.script.at(t).release(c.hand, duration=c.release_s)
                  .at(walk_t).walk_to(c.bump_stand_xy, yaw=c.stand_yaw)
-                 .at(bump_t).bump(c.bump_part, c.bump_link, duration=c.bump_s)
+                 .at(bump_t).bump(c.bump_part, c.bump_link, duration=c.bump_s, push_m=c.bump_push_m,
+                                  force_n=c.bump_force_n)
                  .at(back_t).walk_to(c.stand_xy, yaw=c.stand_yaw)
                  .at(reach_t).reach(c.hand, c.grasp_link, duration=c.reach_s)
                  .at(grasp_t).grasp(c.hand).look_at("workpiece"))

@@ -47,6 +47,8 @@ class InteractiveSession:
     def run(self) -> None:
         """Until the script ends or a quit: at each pipeline frame the commands first (so a
         toggle acts on this frame's decision), then the env's step."""
+        from demo.env import shown_intentional
+
         _, info = self.env.reset()
         t = info["t"]
         while True:
@@ -59,7 +61,8 @@ class InteractiveSession:
             _, _, terminated, _, info = self.env.step()
             record = info["record"]
             if self.show is not None:
-                self.show(bool(record.intentional), status_line(t, self.case, record.stiffness), self.note)
+                self.show(shown_intentional(record.intentional, info["seen"]),
+                          status_line(t, self.case, record.stiffness), self.note)
             if self.real_time:
                 self._pace(t)
             if terminated:

@@ -320,3 +320,49 @@ def test_keys_reach_the_gui_window_under_xvfb(tmp_path):
             if process is not None and process.poll() is None:
                 process.kill()
                 process.wait(timeout=10)
+
+
+def test_the_bump_key_makes_the_body_press_the_arm():
+    """Key b: from its old stance the torso never reached the arm (0 N, no pad): the bump showed
+    nothing. Now the body presses it: Case 1 resists (stiff, the push held), Case 2 gives way."""
+    from demo.case import CaseConfig
+    from demo.env import CellEnv
+    from demo.safety import Case
+
+    results = {}
+    for case in (Case.SAFETY_ON, Case.SAFETY_OFF):
+        live = LiveGuidance()
+        env = CellEnv(live.scenario(), CaseConfig(case=case, video=None, progress=False, physics_hz=250.0))
+        frames = []
+
+        def poll(t):
+            return [Command.BUMP] if abs(t - 6.0) < 0.05 else ([Command.QUIT] if t >= 12.0 else [])
+
+        try:
+            live.attach(env.world)
+            session = InteractiveSession(env, live, poll, lambda *a: frames.append(
+                (env.world.t, env.world.skin.values().max(), env.world.controller.mode,
+                 float(np.linalg.norm(env.human.interaction_force())))), real_time=False, log=None)
+            with _no_miss_warning():
+                session.run()
+        finally:
+            env.close()
+        results[case] = [f for f in frames if 7.6 <= f[0] <= 11.6]
+    pressed = [f for f in results[Case.SAFETY_ON] if f[1] == 1.0]
+    assert len(pressed) >= 5 and all(f[2] == "stiff" for f in pressed)
+    assert max(f[3] for f in results[Case.SAFETY_ON]) > 20.0  # the stiff arm holds the push
+    yielded = [f for f in results[Case.SAFETY_OFF] if f[1] == 1.0]
+    assert yielded and any(f[2] == "compliant" for f in yielded)
+
+
+def _no_miss_warning():
+    import contextlib
+    import warnings
+
+    @contextlib.contextmanager
+    def check():
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            yield
+        assert not [w for w in caught if "never touched the robot" in str(w.message)]
+    return check()
