@@ -76,15 +76,20 @@ def check_fault_windows(faults, scenarios, seed: int) -> None:
     if not faults or not scenarios:
         return
     script_seed = case_seeds(seed)["script"]
-    longest = max(scenario.script(script_seed).duration for scenario in scenarios)
+    durations = {scenario.name: scenario.script(script_seed).duration for scenario in scenarios}
+    longest = max(durations.values())
+    # a window may start after a shorter scenario's end (it acts in the others); a delay as long
+    # as any scenario delivers nothing there at all: a unit slip, refused for each scenario
+    shortest_name, shortest = min(durations.items(), key=lambda item: item[1])
     for fault in faults:
-        if fault.acts_within(longest):
-            continue
         if fault.t0 >= longest:
             raise InputError(f"--fault {fault.spec!r}: the window starts at or after the end of the scenario "
                              f"({longest:g} s), so the fault would never act")
-        raise InputError(f"--fault {fault.spec!r}: a delay of {fault.delay_s:g} s is as long as the scenario "
-                         f"({longest:g} s) or longer: nothing would arrive (seconds, not milliseconds?)")
+        delay = getattr(fault, "delay_s", None)
+        if delay is not None and delay >= shortest:
+            which = f"the scenario ({shortest:g} s)" if len(durations) == 1 else f"{shortest_name} ({shortest:g} s)"
+            raise InputError(f"--fault {fault.spec!r}: a delay of {delay:g} s is as long as {which} or longer: "
+                             "nothing would arrive (seconds, not milliseconds?)")
 
 
 def run_json_fields(options: CaseOptions) -> dict:

@@ -73,9 +73,9 @@ def _draw_case(axes, records: Sequence[FrameRecord], events: Mapping[str, float]
             ax.axvspan(start, end, facecolor="none", edgecolor=FAULT_COLOUR, hatch="//", alpha=0.5, lw=0, zorder=1)
         for letter, time in events.items():
             ax.axvline(time, color="0.35", ls="--", lw=0.9, zorder=2)
-    for start, end, name in faults:
-        axes[0].annotate(name, ((start + end) / 2, 0.02), xycoords=("data", "axes fraction"), ha="center",
-                         va="bottom", fontsize=7, color=FAULT_COLOUR, clip_on=True, parse_math=False)
+    for k, (start, end, name) in enumerate(faults):  # staggered: neighbouring windows' labels overlapped
+        axes[0].annotate(name, ((start + end) / 2, 0.02 + 0.11 * (k % 3)), xycoords=("data", "axes fraction"),
+                         ha="center", va="bottom", fontsize=7, color=FAULT_COLOUR, clip_on=True, parse_math=False)
     for letter, time in events.items():
         axes[0].annotate(letter, (time, 1.0), xycoords=("data", "axes fraction"), xytext=(0, 3),
                          textcoords="offset points", ha="center", va="bottom", fontsize=11, fontweight="bold",

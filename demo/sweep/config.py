@@ -199,8 +199,43 @@ def build_config(episodes, faults: str, seed, seconds, jobs, backend: str = "lok
             import ray  # noqa: F401
         except ImportError:
             raise InputError("--backend ray: ray is not installed; pip install -e '.[cluster]'") from None
+        if address is not None:
+            check_ray_address(address)
     return SweepConfig(int(episodes), parse_fault_list(faults, float(seconds)), int(seed), float(seconds),
                        int(jobs), backend, address, pipeline_hz=float(pipeline_hz))
+
+
+def check_ray_address(address: str, timeout_s: float = 3.0) -> None:
+    """A cluster answers at ``--address`` (before any file is written): ``auto`` needs a Ray
+    started on this machine (``ray start --head``), ``HOST:PORT`` (or ``ray://HOST:PORT``) a port
+    that takes connections. Without it ``ray.init`` raised a long ConnectionError, or retried
+    for minutes, after the folder had been tied to the sweep's settings."""
+    import socket
+
+    text = str(address).strip()
+    if text == "auto":  # as Ray finds it: RAY_ADDRESS, else the file `ray start` writes
+        import tempfile
+
+        current = Path(os.environ.get("RAY_TMPDIR", tempfile.gettempdir())) / "ray" / "ray_current_cluster"
+        found = os.environ.get("RAY_ADDRESS", "").strip()
+        if not found or found == "auto":
+            try:
+                found = current.read_text().strip().splitlines()[0] if current.is_file() else ""
+            except (OSError, IndexError):
+                found = ""
+        if not found:
+            raise InputError("--address auto: no Ray cluster is running on this machine (start one with "
+                             "`ray start --head`, or leave out --address for a local Ray started for the sweep)")
+        text = found
+    hostport = text.split("://", 1)[-1]
+    host, _, port = hostport.rpartition(":")
+    if not host or not port.isdigit():
+        raise InputError(f"--address {address!r}: expected auto or HOST:PORT (e.g. 10.0.0.5:6379)")
+    try:
+        with socket.create_connection((host.strip("[]"), int(port)), timeout=timeout_s):
+            pass
+    except OSError as exc:
+        raise InputError(f"--address {address}: no Ray cluster answers there ({exc.strerror or exc})") from None
 
 
 def check_out_dir(out: Path) -> Path:
@@ -220,6 +255,11 @@ def check_out_dir(out: Path) -> Path:
         for name in (CSV_NAME, DETAILS_NAME, SETTINGS_NAME, SUMMARY_NAME, REPORT_NAME):
             if (out / name).exists() and not (out / name).is_file():
                 raise InputError(f"--out {out}: {name} there is not a file; choose another folder")
+        # files a sweep writes, in a folder no sweep made (its sweep.json is written before any row)
+        own = [n for n in (CSV_NAME, DETAILS_NAME, SUMMARY_NAME, REPORT_NAME) if (out / n).is_file()]
+        if own and not (out / SETTINGS_NAME).is_file():
+            raise InputError(f"--out {out}: {', '.join(own)} there were not written by a sweep (no "
+                             f"{SETTINGS_NAME}), and the sweep would replace them; choose another folder")
     try:
         out.mkdir(parents=True, exist_ok=True)
         probe = out / f".sweep-write-test-{os.getpid()}"

@@ -66,8 +66,9 @@ def format_row(row: dict) -> list[str]:
     return [format_value(name, row.get(name)) for name in HEADER]
 
 
-def read_rows(path: Path) -> dict[Key, dict]:
-    """The rows of ``sweep.csv`` (none if it is not there); a different header is an error."""
+def read_rows(path: Path, notes: bool = True) -> dict[Key, dict]:
+    """The rows of ``sweep.csv`` (none if it is not there); a different header is an error.
+    ``notes``: say which lines are left out (once per run: later reads are quiet)."""
     if not path.is_file() or path.stat().st_size == 0:
         return {}
     rows: dict[Key, dict] = {}
@@ -80,8 +81,9 @@ def read_rows(path: Path) -> dict[Key, dict]:
         if len(fields) != len(HEADER):
             # a crash cuts only the last line, which _complete_lines dropped; a line like this
             # inside the file is from an older version's resume, or an edit: said, and run again
-            print(f"note: {path}, line {n}: {len(fields)} fields, not {len(HEADER)}; that pair runs again",
-                  file=sys.stderr)
+            if notes:
+                print(f"note: {path}, line {n}: {len(fields)} fields, not {len(HEADER)}; that pair runs again",
+                      file=sys.stderr)
             continue
         where = f"{path}, line {n}"
         row = {name: parse_value(name, text, where) for name, text in zip(HEADER, fields)}
@@ -114,7 +116,7 @@ def write_in_order(out: Path) -> None:
     csv_path, details_path = out / CSV_NAME, out / DETAILS_NAME
     if not csv_path.is_file():
         return
-    rows, details = read_rows(csv_path), read_details(details_path)
+    rows, details = read_rows(csv_path, notes=False), read_details(details_path)
     keys = sorted(rows)
     _replace(csv_path, lambda f: csv.writer(f).writerows([HEADER] + [format_row(rows[k]) for k in keys]))
     _replace(details_path, lambda f: f.writelines(json.dumps(details[k], sort_keys=True, allow_nan=False) + "\n"

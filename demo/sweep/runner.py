@@ -37,6 +37,7 @@ class RunningFigures:
     """What the progress bar shows: totals over the pairs finished in this run."""
 
     pairs: int = 0
+    cases: int = 0  # rows run: a pair resumed with one case missing runs one
     excess: dict = field(default_factory=lambda: {c: 0.0 for c in CASE_STEMS})
     false_stop: dict = field(default_factory=lambda: {c: 0.0 for c in CASE_STEMS})
     hits: dict = field(default_factory=lambda: {c: 0 for c in CASE_STEMS})
@@ -45,6 +46,7 @@ class RunningFigures:
 
     def add(self, rows: list[dict]) -> None:
         self.pairs += 1
+        self.cases += len(rows)
         for row in rows:
             c = row["case"]
             self.excess[c] += row["unsafe_follow_pushed_excess_s"]
@@ -106,17 +108,31 @@ def run_sweep(config: SweepConfig, out: Path, progress: bool = True) -> SweepOut
             interrupted = True
     wall = time.perf_counter() - start
     write_in_order(out)
-    throughput = figures.pairs / wall * 60.0 if figures.pairs else None
-    run = {"pairs_run": figures.pairs, "pairs_already_done": skipped, "crashed_pairs": len(crashed),
-           "wall_s": round(wall, 3), "backend": config.backend, "jobs": config.jobs, "interrupted": interrupted}
+    previous = _previous_summary(out)
+    # over every run that filled this folder: the pairs (two cases each) and the time they took,
+    # so a resume that ran half a pair in a second does not read as 48 pairs a minute
+    before = previous.get("run") if isinstance(previous.get("run"), dict) else {}
+    cases_total = figures.cases + _count(before.get("cases_run_total"))
+    wall_total = wall + (_count(before.get("wall_s_total")) if before.get("cases_run_total") else 0.0)
+    throughput = cases_total / 2 / wall_total * 60.0 if cases_total and wall_total > 0 else None
+    run = {"pairs_run": figures.pairs, "cases_run": figures.cases, "pairs_already_done": skipped,
+           "crashed_pairs": len(crashed), "wall_s": round(wall, 3), "cases_run_total": cases_total,
+           "wall_s_total": round(wall_total, 3), "backend": config.backend, "jobs": config.jobs,
+           "interrupted": interrupted}
+    outside = _rows_not_asked(out, config, episodes)
+    if outside:
+        run["rows_not_in_summary"] = outside
+        print(f"note: {out / CSV_NAME} also holds {outside} rows of episodes or faults not asked for this time; "
+              "the summary and report leave them out", file=sys.stderr)
     if not tasks:  # all done before: the outputs are made again, with the run figures measured then
-        previous = _previous_summary(out)
         throughput = previous.get("throughput_pairs_per_min")
         if not isinstance(throughput, (int, float)) or isinstance(throughput, bool):
             throughput = None
         if isinstance(previous.get("run"), dict):
             run = dict(previous["run"])  # the run that made the rows
         run["throughput_from_previous_run"] = throughput is not None
+        if outside:
+            run["rows_not_in_summary"] = outside
     summary = write_outputs(config, out, episodes, throughput, run=run, settings=settings)
     return SweepOutcome(summary, figures.pairs, skipped, crashed, interrupted, wall, out)
 
@@ -129,7 +145,7 @@ def write_outputs(config: SweepConfig, out: Path, episodes: list[SweepEpisode], 
     from demo.sweep.report import write_report
     from demo.sweep.summary import build_summary, pairs_from
 
-    rows, details = read_rows(out / CSV_NAME), read_details(out / DETAILS_NAME)
+    rows, details = read_rows(out / CSV_NAME, notes=False), read_details(out / DETAILS_NAME)
     faults = [c.spec for c in config.faults]
     keys = [(e.index, e.seed, f) for e in episodes for f in faults]
     pairs = pairs_from(rows, details, keys)
@@ -157,6 +173,18 @@ def _warn_of_older_spellings(done: dict, config: SweepConfig) -> None:
         if spelled in asked:
             print(f"note: the rows of {name!r} here are {spelled!r} spelled as before; they are not reused, and "
                   f"{spelled!r} runs again under its one spelling", file=sys.stderr)
+
+
+def _count(value) -> float:
+    return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) and value > 0 else 0.0
+
+
+def _rows_not_asked(out: Path, config: SweepConfig, episodes) -> int:
+    """Rows of sweep.csv outside the episodes and faults of this call (a resume with fewer)."""
+    asked_faults = {c.spec for c in config.faults}
+    asked_episodes = {e.index for e in episodes}
+    rows = read_rows(out / CSV_NAME, notes=False)
+    return sum(1 for r in rows.values() if r["episode"] not in asked_episodes or r["fault"] not in asked_faults)
 
 
 def _previous_summary(out: Path) -> dict:

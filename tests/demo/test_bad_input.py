@@ -166,6 +166,9 @@ CASES = [
     (["run", "body_collision", "--safety", "on", "--out", "{dir}/o", "--fault", "pad_delay:0.5@20-30"],
      "the window starts at or after the end of the scenario (10 s)"),
     (["compare", "--out", "{dir}/o", "--fault", "camera_drop@25-30"], "the end of the scenario (20 s)"),
+    # a delay as long as the shorter scenario: nothing arrives there, and it was listed as not acting
+    (["compare", "--out", "{dir}/o", "--fault", "camera_delay:15"],
+     "a delay of 15 s is as long as body_collision (10 s) or longer"),
     # a fault's value in the wrong unit
     (["run", "body_collision", "--safety", "on", "--out", "{dir}/o", "--fault", "gaze_bias:30"],
      "30 is beyond pi: radians"),

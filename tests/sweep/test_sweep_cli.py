@@ -297,3 +297,51 @@ def test_rows_of_an_older_spelling_are_named_when_they_are_not_reused(capsys):
     _warn_of_older_spellings({(0, 1, "camera_drop@1.0-3.0", "case1"): {}, (0, 1, "none", "case1"): {}}, config)
     err = capsys.readouterr().err
     assert "'camera_drop@1.0-3.0'" in err and "'camera_drop@1-3' runs again" in err
+
+
+def test_a_folder_holding_files_of_ones_own_is_refused(tmp_path, capsys):
+    # its summary.json and report.png were replaced without a word
+    (tmp_path / "summary.json").write_text('{"my": "thesis numbers"}')
+    assert main(ARGS + ["--faults", "none", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "summary.json there were not written by a sweep" in err and "Traceback" not in err
+    assert (tmp_path / "summary.json").read_text() == '{"my": "thesis numbers"}'
+    assert not (tmp_path / "sweep.csv").exists()
+
+
+def test_a_ray_address_that_does_not_answer_is_refused_before_any_work(tmp_path, capsys, monkeypatch):
+    pytest.importorskip("ray")
+    import socket
+
+    with socket.socket() as s:  # a port nobody listens on
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    assert main(ARGS + ["--faults", "none", "--backend", "ray", "--address", f"127.0.0.1:{port}",
+                        "--out", str(tmp_path / "o")]) == 2
+    assert "no Ray cluster answers there" in capsys.readouterr().err
+    monkeypatch.delenv("RAY_ADDRESS", raising=False)
+    monkeypatch.setenv("RAY_TMPDIR", str(tmp_path))  # no `ray start` here
+    assert main(ARGS + ["--faults", "none", "--backend", "ray", "--address", "auto", "--out", str(tmp_path / "o")]) == 2
+    assert "no Ray cluster is running" in capsys.readouterr().err
+    assert not (tmp_path / "o" / "sweep.json").exists()
+
+
+def test_the_throughput_counts_every_run_that_filled_the_folder(two_jobs, tmp_path, capsys):
+    # a resume that re-ran one case in a second read as 48 pairs a minute
+    import shutil
+
+    folder = tmp_path / "resumed"
+    shutil.copytree(two_jobs, folder)
+    first = json.loads((folder / "summary.json").read_text())
+    text = (folder / "sweep.csv").read_text().splitlines(keepends=True)
+    (folder / "sweep.csv").write_text("".join(text[:-1]) + text[-1][:15])  # the last row cut
+    assert main(ARGS + ["--faults", "none,camera_freeze", "--jobs", "1", "--out", str(folder)]) == 0
+    run = json.loads((folder / "summary.json").read_text())["run"]
+    assert run["cases_run"] == 1 and run["cases_run_total"] == first["run"]["cases_run_total"] + 1
+    assert run["wall_s_total"] == pytest.approx(first["run"]["wall_s_total"] + run["wall_s"], abs=0.01)
+    throughput = json.loads((folder / "summary.json").read_text())["throughput_pairs_per_min"]
+    assert throughput == pytest.approx(run["cases_run_total"] / 2 / run["wall_s_total"] * 60, rel=1e-3)
+    # a resume asking for fewer faults: the rows it leaves out are counted and said
+    assert main(ARGS + ["--faults", "none", "--jobs", "1", "--out", str(folder)]) == 0
+    assert json.loads((folder / "summary.json").read_text())["run"]["rows_not_in_summary"] == 4
+    assert "also holds 4 rows" in capsys.readouterr().err
