@@ -59,9 +59,9 @@ def _target(what: str, value):
     return value if isinstance(value, str) else _v.in_cell(what, value)
 
 
-def _hand(hand: str) -> str:
+def _hand(hand: str, action: str = "") -> str:
     if hand not in HANDS:
-        raise ValueError(f"hand must be 'left' or 'right', got {hand!r}")
+        raise ValueError(f"{action + ' ' if action else ''}hand must be 'left' or 'right', got {hand!r}")
     return hand
 
 
@@ -235,6 +235,8 @@ class Script:
 
     def after(self, dt: float) -> "Script":
         """Move the cursor ``dt`` seconds later."""
+        if isinstance(dt, bool) or not isinstance(dt, (int, float, np.integer, np.floating)):
+            raise ValueError(f"Script.after: dt (s) must be a number, got {dt!r}")
         return self.at(self._cursor + float(dt))
 
     def end_at(self, t: float) -> "Script":
@@ -268,16 +270,16 @@ class Script:
         """Rest the elbow of ``hand``'s arm on ``robot_link``, lightly (``force_n``), for ``duration`` s:
         a bump with that elbow (stand side-on to the link) that steps back over its last 0.8 s."""
         duration = _v.hold_s("rest_elbow duration", duration)
-        return self._add(Bump(self._cursor, f"{_hand(hand)}_elbow", _name("rest_elbow robot_link", robot_link),
+        return self._add(Bump(self._cursor, f"{_hand(hand, 'rest_elbow')}_elbow", _name("rest_elbow robot_link", robot_link),
                               duration, 0.05, _positive("rest_elbow force_n", force_n, _v.MAX_FORCE_N, "newtons"),
                               min(0.8, 0.4 * duration)))
 
     def reach(self, hand: str, target, duration: float = 1.0) -> "Script":
-        return self._add(Reach(self._cursor, _hand(hand), _target("reach target", target),
+        return self._add(Reach(self._cursor, _hand(hand, "reach"), _target("reach target", target),
                                _v.motion_s("reach duration", duration), self._jitter(self.reach_jitter_m, 3)))
 
     def grasp(self, hand: str, link: str | None = None) -> "Script":
-        return self._add(Grasp(self._cursor, _hand(hand), None if link is None else _name("grasp link", link)))
+        return self._add(Grasp(self._cursor, _hand(hand, "grasp"), None if link is None else _name("grasp link", link)))
 
     def guide(self, hand: str, path=None, velocity=None, toward: str | None = None, speed: float = 0.05,
               duration: float = 4.0) -> "Script":
@@ -297,11 +299,11 @@ class Script:
             _v.speed("guide velocity's length (m/s)", max(float(np.linalg.norm(velocity)), 1e-300))
         if toward is not None:
             toward = _target("guide toward", toward)
-        return self._add(Guide(self._cursor, _hand(hand), path, velocity, toward, _v.speed("guide speed", speed),
+        return self._add(Guide(self._cursor, _hand(hand, "guide"), path, velocity, toward, _v.speed("guide speed", speed),
                                _v.hold_s("guide duration", duration)))
 
     def release(self, hand: str, duration: float = 0.8) -> "Script":
-        return self._add(Release(self._cursor, _hand(hand), _v.motion_s("release duration", duration)))
+        return self._add(Release(self._cursor, _hand(hand, "release"), _v.motion_s("release duration", duration)))
 
     def look_at(self, target) -> "Script":
         return self._add(LookAt(self._cursor, _target("look_at target", target), self._jitter(self.fixation_jitter_rad, 2)))
@@ -383,8 +385,18 @@ class Script:
         return isinstance(target, str) and target in self.task_pois
 
     def hand_engaged(self, hand: str, t: float) -> bool:
-        """True while ``hand`` deliberately holds the robot (grasped or guiding)."""
-        return isinstance(self.action_at(_hand(hand), t), (Grasp, Guide))
+        """True while ``hand`` deliberately holds the robot: grasped, or guiding after a grasp (a
+        guide without one moves nothing: the person's hand ignores it, and so does the intent)."""
+        channel = self.on_channel(_hand(hand))
+        action = self.action_at(hand, t)
+        if isinstance(action, Grasp):
+            return True
+        if not isinstance(action, Guide):
+            return False
+        for before in reversed(channel[:channel.index(action)]):  # the hold this guide moves
+            if not isinstance(before, Guide):
+                return isinstance(before, Grasp)
+        return False
 
     def bumping(self, t: float) -> bool:
         action = self.action_at("body", t)

@@ -51,6 +51,31 @@ def output_file(path, option: str, inputs=(), dataset_output: bool = False) -> P
     return path
 
 
+def note_scaling_mismatch(what_a: str, scaling_a, what_b: str, scaling_b) -> None:
+    """Say so (stderr) when two sets of scaling constants differ: features scaled one way mean
+    nothing under the other (a d' of 0.1 at d_max 1.27 m is 0.44 at 0.29 m). Each is a
+    FeatureScaling, a path to a scaling JSON, or None (unknown: nothing said)."""
+    import sys
+
+    from pipeline.scaling import FeatureScaling
+
+    def constants(s):
+        if s is None:
+            return None
+        if isinstance(s, (str, Path)):
+            try:
+                s = FeatureScaling.load(s) if Path(s).is_file() else None
+            except Exception:  # noqa: BLE001 -- a bad file is the reader's error to report, not this note's
+                return None
+        return None if s is None else {k: round(float(v), 9) for k, v in s.to_dict().items()}
+
+    a, b = constants(scaling_a), constants(scaling_b)
+    if a is not None and b is not None and a != b:
+        differ = ", ".join(f"{k} {a[k]:g} / {b[k]:g}" for k in a if a.get(k) != b.get(k))
+        print(f"note: {what_a} and {what_b} were scaled with different constants ({differ}): the features "
+              "of one mean something else under the other", file=sys.stderr)
+
+
 def looks_like_dataset(path: Path) -> bool:
     """The first line is six comma-separated numbers: the paper's CSV layout (features, label)."""
     try:

@@ -47,9 +47,11 @@ def run(args) -> int:
 
     config = GenerationConfig(episodes=args.episodes, seconds=args.seconds, seed=args.seed,
                               physics_hz=args.physics_hz, pipeline_hz=args.pipeline_hz)
-    command = " ".join(["phri-demo dataset", f"--episodes {config.episodes}", f"--seconds {config.seconds:g}",
-                        f"--seed {config.seed}", f"--physics-hz {config.physics_hz:g}",
-                        f"--pipeline-hz {config.pipeline_hz:g}", f"--out {shlex.quote(args.out.name)}"])
+    from demo.dataset.generation import exact
+
+    command = " ".join(["phri-demo dataset", f"--episodes {config.episodes}", f"--seconds {exact(config.seconds)}",
+                        f"--seed {config.seed}", f"--physics-hz {exact(config.physics_hz)}",
+                        f"--pipeline-hz {exact(config.pipeline_hz)}", f"--out {shlex.quote(args.out.name)}"])
     summary = generate_dataset(config, args.out, jobs=args.jobs, progress=not args.no_progress, command=command)
     s = summary
     print(f"wrote {args.out}: {s.frames} frames ({s.touch_frames} with touch, {s.positives} intentional) "

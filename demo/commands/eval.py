@@ -60,6 +60,11 @@ def run(args) -> int:
             raise InputError("--grouped applies to cross-validation; leave out --test to use it")
         test_path = resolve_training_csv(dataset_file(args.test, "--test"))
         test = read_dataset(test_path, sidecar=False)
+        from demo.commands._checks import note_scaling_mismatch
+        from pipeline.datasets import scaling_path
+
+        note_scaling_mismatch(f"--train {train_path.name}", scaling_path(train_path), f"--test {test_path.name}",
+                              scaling_path(test_path))
         pred = make_pipeline(args.model, features).fit(train.X, train.y).predict(test.X)
         counts, y_true, protocol = confusion(test.y, pred), test.y, f"trained on {train_path.name}, tested on {test_path.name}"
     else:
@@ -94,6 +99,10 @@ def _eval_model_file(args) -> int:
     model = load_model(path, args.features)  # a --features other than the model's is refused, not ignored
     test_path = resolve_training_csv(dataset_file(args.test, "--test"))
     test = read_dataset(test_path, sidecar=False)
+    from demo.commands._checks import note_scaling_mismatch
+    from pipeline.datasets import scaling_path
+
+    note_scaling_mismatch(f"--model {path.name}", model.scaling, f"--test {test_path.name}", scaling_path(test_path))
     pred = model.classifier.predict(model.feature_set.select(test.X))
     counts = confusion(test.y, pred)
     result = {"model": model.model, "features": model.feature_set.name, "train": model.training_data.get("name"),

@@ -43,6 +43,10 @@ def run(args) -> int:
     # --scaling, else the file beside the CSV, else the default data's, as --train-data takes them
     # (demo.classifier.scaling_for); the model file records which
     scaling, scaling_source = find_scaling(args.scaling, scaling_path(path), scaling_path(DEFAULT_TRAIN_CSV))
+    if args.scaling is not None:
+        from demo.commands._checks import note_scaling_mismatch
+
+        note_scaling_mismatch(f"--scaling {args.scaling.name}", scaling, f"--data {path.name}", scaling_path(path))
     model = train_model(dataset, args.model, args.features, scaling, scaling_source,
                         data_name=path.name, data_sha256=sha256_file(path))
     save_model(model, args.out)

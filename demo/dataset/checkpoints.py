@@ -37,8 +37,8 @@ class EpisodeCheckpoints:
                 raise InputError(f"{recipe_file}: cannot read it ({exc}); delete {self.folder} to start "
                                  "the episodes over") from None
             if kept != recipe:
-                raise InputError(f"{self.folder} holds episodes of another recipe; delete it or choose "
-                                 "another --out")
+                raise InputError(f"{self.folder} holds episodes of another recipe or of another version of "
+                                 "the code; delete it or choose another --out")
         else:
             self.folder.mkdir(parents=True, exist_ok=True)
             recipe_file.write_text(json.dumps(recipe, indent=2) + "\n")

@@ -315,7 +315,10 @@ def generate_dataset(config: GenerationConfig, out_csv: str | Path, jobs: int = 
     start = time.perf_counter()
     specs = episode_specs(config)
     # episode i depends on the seed and i only: a run with more episodes may take these up
-    checkpoints = EpisodeCheckpoints(out_csv, {k: v for k, v in config.recipe().items() if k != "episodes"})
+    # the code and the episode ranges too: episodes of other code would be mixed in silently
+    checkpoints = EpisodeCheckpoints(out_csv, {**{k: v for k, v in config.recipe().items() if k != "episodes"},
+                                               "code": code_fingerprint(),
+                                               "episode_config": repr(config.episode)})
     recordings = record_all(specs, config, jobs, progress, checkpoints)
     scaling = fit_scaling(recordings)
     per_episode = [episode_rows(r, scaling) for r in recordings]
@@ -346,14 +349,42 @@ def write_files(out_csv: Path, config: GenerationConfig, recordings: list[Episod
     scaling.save(scaling_path(out_csv))
     save_npz_reproducibly(full_npz_path(out_csv), X=np.vstack([r.full for r in per_episode]).astype(np.float32),
                           y=y.astype(np.int8))
+    r = config.recipe()
     recipe = {
-        "command": command or ("phri-demo dataset --episodes {episodes} --seconds {seconds:g} --seed {seed} "
-                               "--physics-hz {physics_hz:g} --pipeline-hz {pipeline_hz:g}").format(**config.recipe())
-                   + f" --out {out_csv.name}",
-        **config.recipe(),
+        "command": command or (f"phri-demo dataset --episodes {r['episodes']} --seconds {exact(r['seconds'])} "
+                               f"--seed {r['seed']} --physics-hz {exact(r['physics_hz'])} "
+                               f"--pipeline-hz {exact(r['pipeline_hz'])} --out {out_csv.name}"),
+        **r,
         "versions": software_versions(),
     }
+    default_episode = replace(EpisodeConfig(), duration_s=float(config.seconds))
+    if config.episode != default_episode:  # made from Python: the command alone would not make it again
+        recipe["command"] = None
+        recipe["episode_config"] = json.loads(json.dumps(asdict(config.episode), default=str))
+        recipe["note"] = ("made with a non-default EpisodeConfig (episode_config): GenerationConfig(..., "
+                          "episode=EpisodeConfig(...)) from Python makes it again, not the command line")
     recipe_path(out_csv).write_text(json.dumps(recipe, indent=2) + "\n")
+
+
+def exact(value: float) -> str:
+    """A number as short as ``:g`` writes it when that is exact, else in full (7.123456789, not 7.12346)."""
+    short = f"{float(value):g}"
+    return short if float(short) == float(value) else repr(float(value))
+
+
+def code_fingerprint() -> str:
+    """A hash of the project's code (demo/, pipeline/, urdf/): what a kept episode was made with."""
+    import hashlib
+
+    import demo
+    import pipeline
+
+    digest = hashlib.sha256()
+    roots = [Path(demo.__file__).parent, Path(pipeline.__file__).parent, Path(demo.__file__).parents[1] / "urdf"]
+    for root in roots:
+        for path in sorted(p for p in root.rglob("*") if p.suffix in (".py", ".urdf") and p.is_file()):
+            digest.update(str(path.relative_to(root.parent)).encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()[:16]
 
 
 def software_versions() -> dict[str, str]:

@@ -36,6 +36,7 @@ class BumpProgress:
     leaned_m: float = 0.0                   # how far along ``push`` the pelvis has gone
     backing_from_xy: np.ndarray | None = None  # where the step back began
     peak_force_n: float = 0.0               # the largest contact force while pressing
+    met_link: bool = False                  # the press came within a pad's reach on the link it names
 
 
 @dataclass
@@ -161,12 +162,17 @@ class BodyDriver:
             progress.push = self._bump_vector(bump, progress.part)
         if elapsed < bump.pressing_s:
             self.xy = self._lean_in(bump, dt)
-            progress.peak_force_n = max(progress.peak_force_n, float(np.linalg.norm(self.contact_force)))
+            force = float(np.linalg.norm(self.contact_force))
+            progress.peak_force_n = max(progress.peak_force_n, force)
+            if force > 0.0 and not progress.met_link:
+                progress.met_link = self._near_a_pad_of(bump.robot_link)
             return False
         if progress.backing_from_xy is None:
             progress.backing_from_xy = self.xy.copy()
             if progress.peak_force_n < 1.0:
                 self._report_missed_bump(bump, t)
+            elif not progress.met_link:
+                self._report_bump_elsewhere(bump, t)
         if elapsed < bump.duration:  # back to where the lean started, the arm still held out
             back = min_jerk((elapsed - bump.pressing_s) / max(bump.duration - bump.pressing_s, 1e-9))
             self.xy = progress.backing_from_xy + back * (progress.origin - progress.backing_from_xy)
@@ -181,10 +187,37 @@ class BodyDriver:
         """A bump that never touched the robot (the person stood too far): recorded as a miss, so
         the case's numbers are not taken for a bump's, and warned of."""
         near = p.getClosestPoints(self.avatar.body_id, self.robot.body_id, 2.0, physicsClientId=self.robot.client)
-        gap = min((x[8] for x in near), default=2.0)
+        gap = max(0.0, min((x[8] for x in near), default=2.0))
         self._coupling.reach_misses.append(ReachMiss(t, "bump", bump.part, bump.robot_link, gap))
+        if gap < 0.005:  # touching, but never pressing: "still -0 cm away" said otherwise
+            warnings.warn(f"t={t:.2f} s: bump({bump.part!r}, {bump.robot_link!r}) only grazed the robot (peak "
+                          f"{self._start.bump.peak_force_n:.1f} N); walk closer first")
+            return
         warnings.warn(f"t={t:.2f} s: bump({bump.part!r}, {bump.robot_link!r}) never touched the robot (still "
                       f"{100 * gap:.0f} cm away when the press ended); walk closer first")
+
+    def _near_a_pad_of(self, link: str) -> bool:
+        """Is the body within a pad's sensing reach of one of ``link``'s pads (as the skin feels a
+        body part: demo.cell.skin)? A link without pads counts when touched."""
+        from demo.cell.skin import TouchSkinConfig
+
+        reach = TouchSkinConfig().body_sensing_distance_m
+        pads = [pad.link_index for pad in self.robot.pads_on(link)] or [self.robot.link_index(link)]
+        return any(p.getClosestPoints(self.robot.body_id, self.avatar.body_id, reach, linkIndexA=pad,
+                                      physicsClientId=self.robot.client) for pad in pads)
+
+    def _report_bump_elsewhere(self, bump: Bump, t: float) -> None:
+        """A bump that pressed the robot, but never came within reach of a pad of the link it names
+        (another link was in the way): those pads read nothing, so the case's numbers are not a
+        bump's on that link."""
+        link = self.robot.link_index(bump.robot_link)
+        near = p.getClosestPoints(self.avatar.body_id, self.robot.body_id, 2.0, linkIndexB=link,
+                                  physicsClientId=self.robot.client)
+        gap = max(0.0, min((x[8] for x in near), default=2.0))
+        self._coupling.reach_misses.append(ReachMiss(t, "bump", bump.part, bump.robot_link, gap))
+        warnings.warn(f"t={t:.2f} s: bump({bump.part!r}, {bump.robot_link!r}) pressed the robot (peak "
+                      f"{self._start.bump.peak_force_n:.0f} N) but no pad of {bump.robot_link!r} felt it ({100 * gap:.0f} "
+                      "cm away): another link was in the way; stand elsewhere")
 
     def _lean_in(self, bump: Bump, dt: float) -> np.ndarray:
         """Next pelvis target of a bump, pressing with about ``force_n``.

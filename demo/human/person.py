@@ -32,7 +32,7 @@ from demo.human.gaze_driver import GazeDriver
 from demo.human.hand_driver import HandDriver
 from demo.human.palm_anchor import RobotSurface
 from demo.human.targets import Targets
-from demo.script import Action, Script
+from demo.script import Action, Bump, Grasp, Script
 
 
 class ChannelDriver(Protocol):
@@ -134,5 +134,6 @@ class ScriptedHuman:
             driver = drivers.get(action.channel_of())
             if driver is None:  # a mark: no target
                 continue
+            link_only = isinstance(action, (Bump, Grasp))  # they press a link, not a point
             for name in driver.target_names(action):
-                targets.check(name, action)
+                targets.check(name, action, link_only=link_only)

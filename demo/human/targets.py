@@ -28,8 +28,12 @@ class Targets:
         """True for a name that is neither a point of interest nor one of the person's palms."""
         return isinstance(target, str) and target not in self.pois and target not in OWN_HANDS
 
-    def check(self, name: str, action: Action) -> None:
-        """Fail early, naming ``action``, when ``name`` means nothing in this world."""
+    def check(self, name: str, action: Action, link_only: bool = False) -> None:
+        """Fail early, naming ``action``, when ``name`` means nothing in this world (``link_only``:
+        unless it is a robot link: a grasp or a bump presses a link, not a point of interest)."""
+        if link_only and not self.is_robot_link(name):
+            raise ValueError(f"script action {type(action).__name__} at t={action.t} s: {name!r} is not a robot "
+                             "link (a grasp or a bump needs one, e.g. 'right_wrist')")
         if not self.is_robot_link(name):
             return
         try:

@@ -272,3 +272,38 @@ def test_eval_tests_a_model_on_the_default_data_by_name(tmp_path, capsys):
     assert cli.main(["train", "--data", "default", "--out", str(model)]) == 0
     assert cli.main(["eval", "--model", str(model), "--test", "default"]) == 0
     assert "tested on default_train.csv" in capsys.readouterr().out
+
+
+def test_eval_says_when_train_and_test_were_scaled_differently(tmp_path, capsys):
+    import shutil
+
+    from demo.classifier import DEFAULT_TRAIN_CSV
+    from pipeline.datasets import scaling_path
+
+    shutil.copy(DEFAULT_TRAIN_CSV, tmp_path / "a.csv")
+    shutil.copy(DEFAULT_TRAIN_CSV, tmp_path / "b.csv")
+    scaling = json.loads(scaling_path(DEFAULT_TRAIN_CSV).read_text())
+    (tmp_path / "a.scaling.json").write_text(json.dumps(scaling))
+    scaling["d_max_m"] = 0.29
+    (tmp_path / "b.scaling.json").write_text(json.dumps(scaling))
+    assert cli.main(["eval", "--train", str(tmp_path / "a.csv"), "--test", str(tmp_path / "b.csv")]) == 0
+    err = capsys.readouterr().err
+    assert "were scaled with different constants (d_max_m" in err
+    assert cli.main(["eval", "--train", str(tmp_path / "a.csv"), "--test", str(tmp_path / "a.csv")]) == 0
+    assert "different constants" not in capsys.readouterr().err
+
+
+def test_a_recipe_writes_its_numbers_in_full_and_kept_episodes_know_their_code(tmp_path, monkeypatch):
+    from demo.dataset import generation
+
+    assert generation.exact(20.0) == "20" and generation.exact(7.123456789) == "7.123456789"
+
+    def stop(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(generation, "record_all", stop)
+    with pytest.raises(KeyboardInterrupt):
+        generation.generate_dataset(generation.GenerationConfig(episodes=1, seconds=1.0), tmp_path / "d.csv",
+                                    jobs=1, progress=False)
+    kept = json.loads((tmp_path / "d.episodes" / "recipe.json").read_text())
+    assert kept["code"] == generation.code_fingerprint() and "EpisodeConfig(" in kept["episode_config"]

@@ -132,3 +132,36 @@ def test_a_bump_that_never_touches_the_robot_is_recorded_and_warned_of():
         human = ScriptedHuman(world, near, build="male_p50")
         world.step(int(round(near.duration / world.dt)))
         assert [m for m in human.reach_misses if m.kind == "bump"] == []
+
+
+def test_a_bump_that_presses_another_link_than_its_own_is_recorded():
+    # the largest build's torso meets the lower forearm first: 60 N, no pad of the wrist reads
+    # it, and the case's numbers said valid (Case 2 "never yielded" because nothing was felt)
+    script = load("body_collision").script(0)
+    with World(WorldConfig(physics_hz=250.0, recolour_pads=False)) as world:
+        human = ScriptedHuman(world, script, build="male_p95")
+        with pytest.warns(UserWarning, match="no pad of 'right_wrist' felt it"):
+            world.step(int(round(script.duration / world.dt)))
+        (miss,) = [m for m in human.reach_misses if m.kind == "bump"]
+    assert miss.robot_link == "right_wrist" and miss.miss_m > 0.005
+
+
+def test_a_guide_without_a_grasp_is_no_intent_and_a_link_target_must_be_a_link():
+    script = (Script(0).at(0.0).stand_at((1.2, -0.3), yaw=math.pi).look_at("tool_tip")
+              .at(0.5).reach("right", "right_wrist", duration=1.2)
+              .at(2.5).guide("right", velocity=(0.0, 0.0, 0.02), duration=3.0).end_at(6.0))
+    assert not script.intent(3.0)  # the hand ignores such a guide: nothing is held
+    held = (Script(0).at(0.0).stand_at((1.2, -0.3), yaw=math.pi).look_at("tool_tip")
+            .at(0.5).reach("right", "right_wrist", duration=1.2).at(1.8).grasp("right")
+            .at(2.5).guide("right", velocity=(0.0, 0.0, 0.02), duration=3.0).end_at(6.0))
+    assert held.intent(3.0) and held.intent(2.0)
+    for bad in (Script(0).at(0.0).stand_at((1.0, -0.38), yaw=math.pi).bump("torso", "workpiece").end_at(3.0),
+                Script(0).at(0.0).stand_at((1.2, -0.3)).reach("right", "right_wrist")
+                .at(1.2).grasp("right", "workpiece").end_at(3.0)):
+        with World(WorldConfig(physics_hz=250.0, recolour_pads=False)) as world:
+            with pytest.raises(ValueError, match="'workpiece' is not a robot link"):
+                ScriptedHuman(world, bad, build="male_p50")
+    with pytest.raises(ValueError, match="rest_elbow hand must be"):
+        Script(0).rest_elbow("middle", "right_wrist")
+    with pytest.raises(ValueError, match="Script.after: dt"):
+        Script(0).after("x")
