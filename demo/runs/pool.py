@@ -18,8 +18,10 @@ from concurrent.futures import ProcessPoolExecutor
 from contextlib import contextmanager
 
 
-class Interrupted(Exception):
-    """The run was stopped by a signal; ``exit_code`` is 130 (SIGINT) or 143 (SIGTERM)."""
+class Interrupted(BaseException):
+    """The run was stopped by a signal; ``exit_code`` is 130 (SIGINT) or 143 (SIGTERM). A
+    BaseException, as KeyboardInterrupt is: the per-frame fail-safe's ``except Exception`` took a
+    Ctrl-C that landed in a frame for that frame's error, and the run went on to its end."""
 
     def __init__(self, signal_name: str, exit_code: int):
         super().__init__(signal_name)

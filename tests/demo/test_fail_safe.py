@@ -344,3 +344,20 @@ def test_a_policy_that_asks_to_yield_on_a_failed_camera_input_gets_a_stiff_arm()
     frozen = [r for r in records if 2.5 <= r.t < 3.5 and "seen before" in r.problem]
     assert frozen and refused >= len(frozen) and all(r.stiffness == "stiff" for r in frozen)
     assert any(r.stiffness == "compliant" for r in records if 2.0 <= r.t < 2.5)  # the override elsewhere
+
+
+def test_a_stop_signal_inside_a_frame_stops_the_run_not_only_that_frame():
+    # Ctrl-C raises Interrupted wherever the main thread is; the frame's `except Exception` took it
+    # for that frame's error, and `run` went on to its end with exit code 0
+    from demo.runs.pool import Interrupted
+
+    class Stopped(AlwaysIntentional):
+        def predict_one(self, x) -> int:
+            raise Interrupted("SIGINT", 130)
+
+    with env_with(Stopped()) as env:
+        env.reset()
+        with pytest.raises(Interrupted):
+            for _ in range(100):
+                env.step()
+        assert env.errors == []
