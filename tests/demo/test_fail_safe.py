@@ -67,6 +67,17 @@ def frames(env, before_step=None):
             return out
 
 
+def policy_frames(env, decision):
+    """The case's records with a policy of the caller's deciding every frame (step(compliant=...))."""
+    env.reset()
+    records = []
+    terminated = False
+    while not terminated:
+        _, _, terminated, _, info = env.step(compliant=decision)
+        records.append(info["record"])
+    return records
+
+
 def test_the_trusting_classifier_makes_the_arm_follow_the_guided_touch():
     with env_with(AlwaysIntentional()) as env:
         records = frames(env)
@@ -207,12 +218,7 @@ def test_a_policy_decision_that_is_not_a_bool_is_a_stiff_frame(decision):
     """step(compliant=...) from a user's policy: NaN or a string is no decision, and a
     truthiness test would have made the arm compliant on every frame."""
     with env_with(AlwaysIntentional()) as env:
-        env.reset()
-        records = []
-        terminated = False
-        while not terminated:
-            _, _, terminated, _, info = env.step(compliant=decision)
-            records.append(info["record"])
+        records = policy_frames(env, decision)
         errors = list(env.errors)
     assert all(r.stiffness == "stiff" and "step(compliant=...)" in r.problem for r in records)
     assert len(errors) == len(records)
@@ -334,12 +340,7 @@ def test_a_faults_state_does_not_carry_over_into_the_next_run():
 
 def test_a_policy_that_asks_to_yield_on_a_failed_camera_input_gets_a_stiff_arm():
     with env_with(AlwaysIntentional(), faults=(parse_fault("camera_freeze@2.5-3.5"),)) as env:
-        env.reset()
-        records = []
-        terminated = False
-        while not terminated:
-            _, _, terminated, _, info = env.step(compliant=True)
-            records.append(info["record"])
+        records = policy_frames(env, True)
         refused = env.refused_frames
     frozen = [r for r in records if 2.5 <= r.t < 3.5 and "seen before" in r.problem]
     assert frozen and refused >= len(frozen) and all(r.stiffness == "stiff" for r in frozen)
