@@ -42,27 +42,12 @@ from demo.script_values import non_negative as _non_negative
 from demo.script_values import positive as _positive
 
 Target = Union[str, tuple[float, float, float]]
-HANDS = ("left", "right")
+HANDS = _v.HANDS
 DEFAULT_TASK_POIS = ("tool_tip", "workpiece", "screen", "left_hand", "right_hand")
 LOOK_AWAY_DIRECTIONS = ("left", "right", "up", "down", "back")
 
 
-def _name(what: str, value) -> str:
-    if not isinstance(value, str) or not value:
-        raise ValueError(f"{what} must be a name (a string), got {value!r}")
-    return value
-
-
-def _target(what: str, value):
-    """A target name, or a 3D point (m) within the cell."""
-    value = _v.target(value, what)
-    return value if isinstance(value, str) else _v.in_cell(what, value)
-
-
-def _hand(hand: str, action: str = "") -> str:
-    if hand not in HANDS:
-        raise ValueError(f"{action + ' ' if action else ''}hand must be 'left' or 'right', got {hand!r}")
-    return hand
+_name, _target, _hand = _v.name, _v.target_in_cell, _v.hand
 
 
 @dataclass(frozen=True)
@@ -235,9 +220,7 @@ class Script:
 
     def after(self, dt: float) -> "Script":
         """Move the cursor ``dt`` seconds later."""
-        if isinstance(dt, bool) or not isinstance(dt, (int, float, np.integer, np.floating)):
-            raise ValueError(f"Script.after: dt (s) must be a number, got {dt!r}")
-        return self.at(self._cursor + float(dt))
+        return self.at(self._cursor + _v.finite("Script.after: dt (s)", dt))
 
     def end_at(self, t: float) -> "Script":
         """The scenario lasts until ``t`` (s) (default: when the last action ends)."""

@@ -17,6 +17,7 @@ MAX_HOLD_S = 600.0         # guide, bump, rest_elbow
 MAX_SPEED_MPS = 3.0
 MAX_PUSH_M = 0.5
 MAX_FORCE_N = 1000.0
+HANDS = ("left", "right")
 
 
 def target(value, name: str = "a target"):
@@ -110,4 +111,23 @@ def non_negative(name: str, value) -> float:
     value = finite(name, value)
     if value < 0:
         raise ValueError(f"{name} must be >= 0, got {value}")
+    return value
+
+
+def name(what: str, value) -> str:
+    if not isinstance(value, str) or not value:
+        raise ValueError(f"{what} must be a name (a string), got {value!r}")
+    return value
+
+
+def target_in_cell(what: str, value):
+    """A target name, or a 3D point (m) within the cell."""
+    value = target(value, what)
+    return value if isinstance(value, str) else in_cell(what, value)
+
+
+def hand(value: str, action: str = "") -> str:
+    """``left`` or ``right``; ``action`` names the action in the error."""
+    if value not in HANDS:
+        raise ValueError(f"{action + ' ' if action else ''}hand must be 'left' or 'right', got {value!r}")
     return value
