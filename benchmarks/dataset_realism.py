@@ -8,6 +8,9 @@ found; and the numbers of issue 5's closing note, kNN-11 on all five features:
   folds grouped by episode (no touch split across folds);
 - trained on the synthetic data, tested on the paper's 3002 real frames;
 - trained on the real frames, tested on the synthetic data;
+- 5-fold on the real frames in five contiguous blocks (no frame of a touch on both sides): what
+  kNN-11 trained on real data reaches on real frames it has not seen, the yardstick for the
+  sim-to-real figure (frame-shuffled folds, the paper's protocol, leak neighbouring frames);
 - a diagnostic of the gaze angle's scale, fitted on the real file itself (so a finding, never
   a score): alpha' is scaled by the largest angle seen in each data set, which one frame sets,
   and the unintentional touches of the two sets, mostly distractions, differ in alpha' by about
@@ -61,6 +64,13 @@ def knn_scores(train: Dataset, test: Dataset | None = None, grouped: bool = Fals
         pred = cross_validated_predictions(model, data.X, data.y, data.episodes if grouped else None)
         y_true = data.y
     return {"frames": int(y_true.size), **confusion(y_true, pred).metrics()}
+
+
+def contiguous_block_scores(data: Dataset, folds: int = 5) -> dict:
+    """kNN-11 (all five features), 5-fold over ``folds`` contiguous blocks of the file's rows."""
+    blocks = np.arange(len(data)) * folds // len(data)
+    pred = cross_validated_predictions(make_pipeline("knn11", "all"), data.X, data.y, blocks, folds)
+    return {"frames": int(len(data)), **confusion(data.y, pred).metrics()}
 
 
 def touch_summary(data: Dataset) -> dict:
@@ -160,6 +170,7 @@ def main(argv=None) -> int:
         result["real_summary"] = touch_summary(real)
         result["synthetic_to_real"] = knn_scores(synthetic, real)
         result["real_to_synthetic"] = knn_scores(real, synthetic)
+        result["real_contiguous_blocks"] = contiguous_block_scores(real)
         result["alpha_scale"] = alpha_scale_check(synthetic, real, args.data)
     else:
         print(f"the paper's data is not at {real_path}: synthetic numbers only (set PHRI_WONG2023)")
@@ -181,7 +192,8 @@ def main(argv=None) -> int:
     print("kNN-11, all five features        TP    TN    FP    FN  precision  recall  specificity  F1     F1 (paper)")
     names = {"cv_shuffled": "5-fold synthetic, frames shuffled", "cv_grouped": "5-fold synthetic, by episode",
              "synthetic_to_real": "trained synthetic, tested real",
-             "real_to_synthetic": "trained real, tested synthetic"}
+             "real_to_synthetic": "trained real, tested synthetic",
+             "real_contiguous_blocks": "5-fold real, contiguous blocks"}
     for key, name in names.items():
         if key in result:
             m = result[key]

@@ -11,12 +11,16 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from .observation import LEFT_HAND_POI, NAN2, NAN3, RIGHT_HAND_POI, Observation
-from .skeleton import Skeleton, SkeletonCheck, is_plausible
+from .skeleton import Skeleton, SkeletonCheck, is_plausible, near_sensors
 
 
-def select_user(skeletons: Sequence[Skeleton], check: SkeletonCheck | None = None) -> Skeleton | None:
-    """The plausible skeleton with the most detected keypoints (then the highest total score)."""
-    valid = [s for s in skeletons if is_plausible(s, check)]
+def select_user(skeletons: Sequence[Skeleton], check: SkeletonCheck | None = None,
+                sensor_positions=None) -> Skeleton | None:
+    """The plausible skeleton with the most detected keypoints (then the highest total score).
+    With ``sensor_positions`` (same frame as the skeletons' points), a skeleton that comes
+    nowhere near the robot (:func:`pipeline.skeleton.near_sensors`) is not the user."""
+    valid = [s for s in skeletons if is_plausible(s, check)
+             and (sensor_positions is None or near_sensors(s, sensor_positions, check))]
     if not valid:
         return None
     return max(valid, key=lambda s: (s.n_detected, s.total_score))
@@ -40,7 +44,7 @@ def build_observation(
     not detected or there is no plausible skeleton, and then the 3D hand is NaN too).
     ``image_size_px``: the camera image's (width, height), if known: a head outside it is unknown.
     """
-    return observation_for_user(t, touch, sensor_positions, select_user(skeletons, check), head_px, gaze_px,
+    return observation_for_user(t, touch, sensor_positions, select_user(skeletons, check, sensor_positions), head_px, gaze_px,
                                 poi_px, image_size_px)
 
 

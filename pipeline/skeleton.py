@@ -98,6 +98,12 @@ class SkeletonCheck:
     # (occluded) keypoint lifted through the depth lands on whatever is in front of it (the
     # table, the robot), which says nothing about the person's size.
     min_score: float = 0.5
+    # A skeleton none of whose keypoints comes this close to a touch sensor cannot be the
+    # person touching the robot (the user's nearest keypoint is within 0.91 m of a pad in every
+    # frame of 300 random episodes). A spurious detection far off in the image, on the floor
+    # 3.5 m away, passed the limb test there, was picked as the user and gave a "touch" from
+    # 3.5 m that set the training data's distance scale (sim-to-real F1 43 % for that seed).
+    max_distance_to_sensors_m: float = 1.2
 
 
 def limb_lengths(skeleton: Skeleton, check: SkeletonCheck | None = None) -> dict[str, float]:
@@ -127,3 +133,18 @@ def is_plausible(skeleton: Skeleton, check: SkeletonCheck | None = None) -> bool
         return False
     in_range = sum(ranges[name][0] <= length <= ranges[name][1] for name, length in lengths.items())
     return in_range >= check.min_fraction_in_range * len(lengths)
+
+
+def near_sensors(skeleton: Skeleton, sensor_positions, check: SkeletonCheck | None = None) -> bool:
+    """Whether a detected keypoint lies within ``check.max_distance_to_sensors_m`` of a sensor
+    (points and sensors in one frame). With no sensor position known, nothing rules it out."""
+    check = check or SkeletonCheck()
+    sensors = np.asarray(sensor_positions, dtype=float).reshape(-1, 3)
+    sensors = sensors[np.isfinite(sensors).all(axis=1)]
+    points = skeleton.points[skeleton._detected]
+    if len(sensors) == 0:
+        return True
+    if len(points) == 0:
+        return False
+    gaps = np.linalg.norm(points[:, None, :] - sensors[None, :, :], axis=2)
+    return bool(gaps.min() <= check.max_distance_to_sensors_m)

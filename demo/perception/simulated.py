@@ -144,7 +144,7 @@ class Perception:
         else:
             head_px, gaze_px = NAN2.copy(), NAN2.copy()
         return PerceptionFrame(t, skeletons, head_px, gaze_px, self.poi_pixels(), truth, scene.frame,
-                               user=select_user(skeletons), camera_seq=delivered.seq,
+                               user=select_user(skeletons, sensor_positions=self.world.skin.sensor_positions()), camera_seq=delivered.seq,
                                capture_t=delivered.capture_t)
 
     def read_pads(self) -> Reading | None:

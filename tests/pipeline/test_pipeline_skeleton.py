@@ -103,3 +103,21 @@ def test_undetected_wrist_gives_a_nan_hand():
     no_left = skeleton(detected=[n for n in BODY_25 if n != "left_wrist"])
     obs = build_observation(0.0, np.zeros(1), np.zeros((1, 3)), [no_left])
     assert np.isnan(obs.hand_left).all() and np.isfinite(obs.hand_right).all()
+
+
+def test_a_skeleton_nowhere_near_the_robot_is_not_the_user():
+    # Seen in seed 2's random episodes: the user's detection dropped for a frame and a false
+    # skeleton far up the image, lifted onto the floor 3.5 m away, passed the limb test. Picked
+    # as the user, its wrists made a touch "from 3.5 m" that set the data's distance scale.
+    sensors = np.array([[0.6, -0.3, 0.9], [0.7, 0.3, 0.9], [np.nan, np.nan, np.nan]])
+    lying = skeleton(offset=(3.5, -1.1, 0.0))
+    assert is_plausible(lying)
+    assert select_user([lying]) is lying                          # no sensors given: nothing rules it out
+    assert select_user([lying], sensor_positions=sensors) is None
+    obs = build_observation(6.4, np.array([1.0, 0.0, 0.0]), sensors, [lying])
+    assert np.isnan(obs.hand_left).all() and np.isnan(obs.hand_right).all()
+    # the user beside the robot, and one standing just within reach, are kept
+    assert select_user([lying, skeleton()], sensor_positions=sensors) is not lying
+    within = skeleton(offset=(1.75, -0.4, 0.0))                     # its hip 1.16 m from the nearest pad
+    assert select_user([within], sensor_positions=sensors) is within
+    assert select_user([skeleton(offset=(1.85, -0.4, 0.0))], sensor_positions=sensors) is None
