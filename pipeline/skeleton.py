@@ -52,6 +52,11 @@ class Skeleton:
         return bool(self._detected[KEYPOINT_INDEX[name]])
 
     @property
+    def detected_points(self) -> np.ndarray:
+        """(n, 3) the detected keypoints' 3D points."""
+        return self.points[self._detected]
+
+    @property
     def n_detected(self) -> int:
         return int(self._detected.sum())
 
@@ -141,7 +146,7 @@ def near_sensors(skeleton: Skeleton, sensor_positions, check: SkeletonCheck | No
     check = check or SkeletonCheck()
     sensors = np.asarray(sensor_positions, dtype=float).reshape(-1, 3)
     sensors = sensors[np.isfinite(sensors).all(axis=1)]
-    points = skeleton.points[skeleton._detected]
+    points = skeleton.detected_points
     if len(sensors) == 0:
         return True
     if len(points) == 0:
