@@ -8,9 +8,10 @@ found; and the numbers of issue 5's closing note, kNN-11 on all five features:
   folds grouped by episode (no touch split across folds);
 - trained on the synthetic data, tested on the paper's 3002 real frames;
 - trained on the real frames, tested on the synthetic data;
-- 5-fold on the real frames in five contiguous blocks (no frame of a touch on both sides): what
-  kNN-11 trained on real data reaches on real frames it has not seen, the yardstick for the
-  sim-to-real figure (frame-shuffled folds, the paper's protocol, leak neighbouring frames);
+- 5-fold on the real frames in five contiguous blocks (a touch falls on both sides only at a
+  block's edge): what kNN-11 trained on real data reaches on real frames it has not seen, the
+  yardstick for the sim-to-real figure (frame-shuffled folds, the paper's protocol, leak
+  neighbouring frames);
 - a diagnostic of the gaze angle's scale, fitted on the real file itself (so a finding, never
   a score): alpha' is scaled by the largest angle seen in each data set, which one frame sets,
   and the unintentional touches of the two sets, mostly distractions, differ in alpha' by about

@@ -1,8 +1,9 @@
 """From what perception reports (skeletons, gaze, touch, POIs) to one :class:`Observation`.
 
 The simulated perception calls this, and so would a real robot's recordings: spurious
-skeletons are dropped by their limb lengths, the user is the most complete remaining one, and
-its wrists are the hands (the user's left hand = BODY_25 ``left_wrist``).
+skeletons are dropped by their limb lengths and, when the touch sensors' positions are given,
+by coming nowhere near the robot (1.2 m); the user is the most complete remaining one, and its
+wrists are the hands (the user's left hand = BODY_25 ``left_wrist``).
 """
 from __future__ import annotations
 

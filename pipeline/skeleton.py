@@ -5,6 +5,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .observation import MAX_POSITION_ABS_M
+
 # OpenPose BODY_25 keypoint order.
 BODY_25 = (
     "nose", "neck", "right_shoulder", "right_elbow", "right_wrist",
@@ -144,8 +146,12 @@ def near_sensors(skeleton: Skeleton, sensor_positions, check: SkeletonCheck | No
     """Whether a detected keypoint lies within ``check.max_distance_to_sensors_m`` of a sensor
     (points and sensors in one frame). With no sensor position known, nothing rules it out."""
     check = check or SkeletonCheck()
-    sensors = np.asarray(sensor_positions, dtype=float).reshape(-1, 3)
-    sensors = sensors[np.isfinite(sensors).all(axis=1)]
+    try:
+        sensors = np.asarray(sensor_positions, dtype=float).reshape(-1, 3)
+    except (TypeError, ValueError):  # not positions: the Observation built from them names the field
+        return True
+    # as the Observation reads positions: infinite or beyond MAX_POSITION_ABS_M is unknown
+    sensors = sensors[np.isfinite(sensors).all(axis=1) & (np.abs(sensors) <= MAX_POSITION_ABS_M).all(axis=1)]
     points = skeleton.detected_points
     if len(sensors) == 0:
         return True

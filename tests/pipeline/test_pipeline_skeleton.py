@@ -121,3 +121,14 @@ def test_a_skeleton_nowhere_near_the_robot_is_not_the_user():
     within = skeleton(offset=(1.75, -0.4, 0.0))                     # its hip 1.16 m from the nearest pad
     assert select_user([within], sensor_positions=sensors) is within
     assert select_user([skeleton(offset=(1.85, -0.4, 0.0))], sensor_positions=sensors) is None
+
+
+def test_the_reach_check_leaves_bad_sensor_input_to_the_observation_to_name():
+    user = skeleton()
+    with pytest.raises(ValueError, match="Observation.sensor_positions"):
+        build_observation(0.0, np.zeros(2), [[0.0, 0.0, 1.0], [0.0, 1.0]], [user])
+    with pytest.raises(ValueError, match="Observation.sensor_positions"):
+        build_observation(0.0, np.zeros(4), np.zeros((4, 2)), [user])
+    # pads at positions the Observation reads as unknown rule nothing out, as no pads do
+    assert select_user([user], sensor_positions=np.full((2, 3), 1e7)) is user
+    assert select_user([user], sensor_positions=np.zeros((0, 3))) is user
