@@ -4,7 +4,7 @@ Data flows one way: an :class:`~pipeline.observation.Observation` per frame goes
 feature extractor, the classifier and the smoother, which say whether the touch is intentional.
 
 - ``observation``, ``skeleton``, ``perception_input``: the per-frame record and how perception
-  fills it (skeleton plausibility by limb lengths, the user's wrists as the hands).
+  fills it (skeleton plausibility by limb lengths and reach, the user's wrists as the hands).
 - ``features``, ``scaling``, ``feature_sets``: the paper's equations, their [0, 1] scaling
   constants, and the feature subsets (column selections) of its ablation.
 - ``models``, ``knn``: the four classifiers with the paper's settings; the robot's fast kNN.
