@@ -25,6 +25,11 @@ DEFAULT_TRAIN_CSV = DATA_DIR / "default_train.csv"
 DEFAULT_FULL_NPZ = DATA_DIR / "default_train.full.npz"
 
 
+def named_dataset(value):
+    """``"default"`` -> the committed synthetic data's path; anything else (None too) as it is."""
+    return DEFAULT_TRAIN_CSV if value is not None and str(value) == "default" else value
+
+
 def resolve_training_csv(path: str | Path | None) -> Path:
     """``None`` or ``"default"`` -> the committed synthetic data; anything else must exist."""
     if path is None or str(path) == "default":

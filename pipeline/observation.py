@@ -78,12 +78,12 @@ class Observation:
                 f"touch, got {sensors.shape}"
             )
         object.__setattr__(self, "touch", np.where((touch == 0.0) | (touch == 1.0), touch, np.nan))
-        object.__setattr__(self, "sensor_positions", _unknown_if_implausible_m(sensors))
+        object.__setattr__(self, "sensor_positions", unknown_if_implausible_m(sensors))
         for name, size in (("hand_left", 3), ("hand_right", 3), ("head_px", 2), ("gaze_px", 2)):
             value = _array(f"Observation.{name}", getattr(self, name)).reshape(-1)
             if value.size != size:
                 raise ValueError(f"Observation.{name} must have {size} values, got {value.size}")
-            known = _unknown_if_implausible_px if name.endswith("_px") else _unknown_if_implausible_m
+            known = _unknown_if_implausible_px if name.endswith("_px") else unknown_if_implausible_m
             object.__setattr__(self, name, known(value))
         if not isinstance(self.poi_px, Mapping):
             raise ValueError(f"Observation.poi_px must map names to (2,) pixels, got {type(self.poi_px).__name__}")
@@ -129,8 +129,9 @@ def _unknown_if_implausible_px(values: np.ndarray) -> np.ndarray:
     return np.where(far, np.nan, values) if far.any() else values
 
 
-def _unknown_if_implausible_m(values: np.ndarray) -> np.ndarray:
-    """Positions: NaN where infinite or beyond ``MAX_POSITION_ABS_M`` (NaN stays NaN)."""
+def unknown_if_implausible_m(values: np.ndarray) -> np.ndarray:
+    """Positions (m): NaN where infinite or beyond ``MAX_POSITION_ABS_M`` (NaN stays NaN); the
+    Observation's rule, for others that read positions (``pipeline.skeleton.near_sensors``)."""
     with np.errstate(invalid="ignore"):
         far = ~(np.abs(values) <= MAX_POSITION_ABS_M) & ~np.isnan(values)
     return np.where(far, np.nan, values) if far.any() else values

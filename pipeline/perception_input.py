@@ -45,8 +45,8 @@ def build_observation(
     not detected or there is no plausible skeleton, and then the 3D hand is NaN too).
     ``image_size_px``: the camera image's (width, height), if known: a head outside it is unknown.
     """
-    return observation_for_user(t, touch, sensor_positions, select_user(skeletons, check, sensor_positions), head_px, gaze_px,
-                                poi_px, image_size_px)
+    user = select_user(skeletons, check, sensor_positions)
+    return observation_for_user(t, touch, sensor_positions, user, head_px, gaze_px, poi_px, image_size_px)
 
 
 def observation_for_user(

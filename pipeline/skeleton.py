@@ -5,7 +5,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .observation import MAX_POSITION_ABS_M
+from .observation import unknown_if_implausible_m
 
 # OpenPose BODY_25 keypoint order.
 BODY_25 = (
@@ -106,8 +106,8 @@ class SkeletonCheck:
     # table, the robot), which says nothing about the person's size.
     min_score: float = 0.5
     # A skeleton none of whose keypoints comes this close to a touch sensor cannot be the
-    # person touching the robot (the user's nearest keypoint is within 0.91 m of a pad in every
-    # frame of 300 random episodes). A spurious detection far off in the image, on the floor
+    # person touching the robot (in 300 random episodes the users' hands were within 0.91 m of
+    # a pad in all but four frames). A spurious detection far off in the image, on the floor
     # 3.5 m away, passed the limb test there, was picked as the user and gave a "touch" from
     # 3.5 m that set the training data's distance scale (sim-to-real F1 43 % for that seed).
     max_distance_to_sensors_m: float = 1.2
@@ -150,8 +150,8 @@ def near_sensors(skeleton: Skeleton, sensor_positions, check: SkeletonCheck | No
         sensors = np.asarray(sensor_positions, dtype=float).reshape(-1, 3)
     except (TypeError, ValueError):  # not positions: the Observation built from them names the field
         return True
-    # as the Observation reads positions: infinite or beyond MAX_POSITION_ABS_M is unknown
-    sensors = sensors[np.isfinite(sensors).all(axis=1) & (np.abs(sensors) <= MAX_POSITION_ABS_M).all(axis=1)]
+    sensors = unknown_if_implausible_m(sensors)  # as the Observation reads them
+    sensors = sensors[np.isfinite(sensors).all(axis=1)]
     points = skeleton.detected_points
     if len(sensors) == 0:
         return True

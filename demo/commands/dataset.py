@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import math
 import os
-import shlex
 from pathlib import Path
 
 from pipeline.errors import InputError
@@ -47,13 +46,9 @@ def run(args) -> int:
 
     config = GenerationConfig(episodes=args.episodes, seconds=args.seconds, seed=args.seed,
                               physics_hz=args.physics_hz, pipeline_hz=args.pipeline_hz)
-    from demo.dataset.generation import exact
-    from demo.dataset.scaling_check import lone_distance_maximum
-    from pipeline.datasets import read_dataset
+    from demo.dataset.generation import dataset_command
 
-    command = " ".join(["phri-demo dataset", f"--episodes {config.episodes}", f"--seconds {exact(config.seconds)}",
-                        f"--seed {config.seed}", f"--physics-hz {exact(config.physics_hz)}",
-                        f"--pipeline-hz {exact(config.pipeline_hz)}", f"--out {shlex.quote(args.out.name)}"])
+    command = dataset_command(config, args.out.name)
     summary = generate_dataset(config, args.out, jobs=args.jobs, progress=not args.no_progress, command=command)
     s = summary
     print(f"wrote {args.out}: {s.frames} frames ({s.touch_frames} with touch, {s.positives} intentional) "
@@ -61,10 +56,8 @@ def run(args) -> int:
     print(f"left out {s.dropped_touch + s.dropped_free} of {s.simulated_frames} simulated frames whose features "
           f"perception could not give ({s.dropped_touch} during a touch)")
     print(f"scaling: {s.scaling.to_dict()}")
-    written = read_dataset(args.out, sidecar=True)
-    note = lone_distance_maximum(written.X, written.sidecar.episode, written.sidecar.t)
-    if note:
-        print(f"note: {note}")
+    if s.scaling_note:
+        print(f"note: {s.scaling_note}")
     if s.script_warnings:
         print(f"{s.script_warnings} script warnings (reaches the person could not complete, or bumps that never touched, from where they stood)")
     cores = max(1, min(args.jobs, os.cpu_count() or 1))

@@ -42,11 +42,10 @@ def run(args) -> int:
     from pipeline.model_io import check_trainable
 
     if args.json is not None:
-        from demo.classifier import DEFAULT_TRAIN_CSV
+        from demo.classifier import named_dataset
 
-        named = lambda v: DEFAULT_TRAIN_CSV if v is not None and str(v) == "default" else v  # noqa: E731
-        output_file(args.json, "--json", inputs=(("--train", named(args.train)), ("--test", named(args.test)),
-                                                 ("--model", args.model)))
+        output_file(args.json, "--json", inputs=(("--train", named_dataset(args.train)),
+                                                 ("--test", named_dataset(args.test)), ("--model", args.model)))
     features = FeatureSet.parse(args.features if args.features is not None else "all")
     if args.model not in MODEL_NAMES:
         return _eval_model_file(args)

@@ -26,16 +26,13 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
-    from demo.classifier import DEFAULT_TRAIN_CSV, find_scaling, resolve_training_csv
+    from demo.classifier import DEFAULT_TRAIN_CSV, find_scaling, named_dataset, resolve_training_csv
     from pipeline.datasets import read_dataset, scaling_path, sha256_file
     from pipeline.model_io import save_model, train_model
 
     from demo.commands._checks import dataset_file, input_file, output_file
 
-    from demo.classifier import DEFAULT_TRAIN_CSV as _default
-
-    output_file(args.out, "--out", inputs=(("--data", _default if args.data == "default" else args.data),
-                                           ("--scaling", args.scaling)))
+    output_file(args.out, "--out", inputs=(("--data", named_dataset(args.data)), ("--scaling", args.scaling)))
     if args.scaling is not None:
         input_file(args.scaling, "--scaling")  # a typo must not silently store placeholder constants
     path = resolve_training_csv(dataset_file(args.data, "--data"))

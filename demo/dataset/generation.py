@@ -36,7 +36,7 @@ import io
 import json
 import math
 import os
-import platform
+import shlex
 import sys
 import time
 import warnings
@@ -48,6 +48,8 @@ import numpy as np
 
 from demo.case import check_rates
 from demo.dataset.planner import EpisodeConfig, EpisodePlan, plan_episode
+from demo.dataset.provenance import code_fingerprint, software_versions  # noqa: F401 -- also read from here
+from demo.dataset.scaling_check import lone_distance_maximum
 from pipeline.datasets import (CSV_COLUMNS, Dataset, Sidecar, companion_path, format_number, scaling_path,
                                write_dataset)
 from pipeline.features import FeatureConfig, FeatureExtractor
@@ -253,6 +255,7 @@ class GenerationSummary:
     wall_s: float
     episode_cpu_s: float
     script_warnings: int
+    scaling_note: str | None = None  # demo.dataset.scaling_check: one frame set d_max
 
     def to_dict(self) -> dict:
         out = asdict(self)
@@ -331,7 +334,9 @@ def generate_dataset(config: GenerationConfig, out_csv: str | Path, jobs: int = 
         dropped_touch=sum(r.dropped_touch for r in per_episode), dropped_free=sum(r.dropped_free for r in per_episode),
         scaling=scaling, simulated_frames=sum(len(r.observations) for r in recordings),
         wall_s=time.perf_counter() - start, episode_cpu_s=sum(r.wall_s for r in recordings),
-        script_warnings=sum(len(r.warnings) for r in recordings))
+        script_warnings=sum(len(r.warnings) for r in recordings),
+        scaling_note=lone_distance_maximum(X, [r.name for r, rows in zip(recordings, per_episode) for _ in rows.y],
+                                           np.concatenate([rows.t for rows in per_episode])))
 
 
 def write_files(out_csv: Path, config: GenerationConfig, recordings: list[EpisodeRecording],
@@ -349,12 +354,9 @@ def write_files(out_csv: Path, config: GenerationConfig, recordings: list[Episod
     scaling.save(scaling_path(out_csv))
     save_npz_reproducibly(full_npz_path(out_csv), X=np.vstack([r.full for r in per_episode]).astype(np.float32),
                           y=y.astype(np.int8))
-    r = config.recipe()
     recipe = {
-        "command": command or (f"phri-demo dataset --episodes {r['episodes']} --seconds {exact(r['seconds'])} "
-                               f"--seed {r['seed']} --physics-hz {exact(r['physics_hz'])} "
-                               f"--pipeline-hz {exact(r['pipeline_hz'])} --out {out_csv.name}"),
-        **r,
+        "command": command or dataset_command(config, out_csv.name),
+        **config.recipe(),
         "versions": software_versions(),
     }
     default_episode = replace(EpisodeConfig(), duration_s=float(config.seconds))
@@ -366,34 +368,15 @@ def write_files(out_csv: Path, config: GenerationConfig, recordings: list[Episod
     recipe_path(out_csv).write_text(json.dumps(recipe, indent=2) + "\n")
 
 
+def dataset_command(config: GenerationConfig, out_name: str) -> str:
+    """The ``phri-demo dataset`` command line that makes this data again."""
+    r = config.recipe()
+    return (f"phri-demo dataset --episodes {r['episodes']} --seconds {exact(r['seconds'])} --seed {r['seed']} "
+            f"--physics-hz {exact(r['physics_hz'])} --pipeline-hz {exact(r['pipeline_hz'])} "
+            f"--out {shlex.quote(out_name)}")
+
+
 def exact(value: float) -> str:
     """A number as short as ``:g`` writes it when that is exact, else in full (7.123456789, not 7.12346)."""
     short = f"{float(value):g}"
     return short if float(short) == float(value) else repr(float(value))
-
-
-def code_fingerprint() -> str:
-    """A hash of the project's code (demo/, pipeline/, urdf/): what a kept episode was made with."""
-    import hashlib
-
-    import demo
-    import pipeline
-
-    digest = hashlib.sha256()
-    roots = [Path(demo.__file__).parent, Path(pipeline.__file__).parent, Path(demo.__file__).parents[1] / "urdf"]
-    for root in roots:
-        for path in sorted(p for p in root.rglob("*") if p.suffix in (".py", ".urdf") and p.is_file()):
-            digest.update(str(path.relative_to(root.parent)).encode() + b"\0" + path.read_bytes())
-    return digest.hexdigest()[:16]
-
-
-def software_versions() -> dict[str, str]:
-    from importlib.metadata import PackageNotFoundError, version
-
-    versions = {"python": platform.python_version()}
-    for package in ("numpy", "pybullet", "scikit-learn", "joblib"):
-        try:
-            versions[package] = version(package)
-        except PackageNotFoundError:
-            versions[package] = "unknown"
-    return versions

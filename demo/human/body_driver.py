@@ -186,8 +186,7 @@ class BodyDriver:
     def _report_missed_bump(self, bump: Bump, t: float) -> None:
         """A bump that never touched the robot (the person stood too far): recorded as a miss, so
         the case's numbers are not taken for a bump's, and warned of."""
-        near = p.getClosestPoints(self.avatar.body_id, self.robot.body_id, 2.0, physicsClientId=self.robot.client)
-        gap = max(0.0, min((x[8] for x in near), default=2.0))
+        gap = self._gap_to_robot()
         self._coupling.reach_misses.append(ReachMiss(t, "bump", bump.part, bump.robot_link, gap))
         if gap < 0.005:  # touching, but never pressing: "still -0 cm away" said otherwise
             warnings.warn(f"t={t:.2f} s: bump({bump.part!r}, {bump.robot_link!r}) only grazed the robot (peak "
@@ -210,14 +209,18 @@ class BodyDriver:
         """A bump that pressed the robot, but never came within reach of a pad of the link it names
         (another link was in the way): those pads read nothing, so the case's numbers are not a
         bump's on that link."""
-        link = self.robot.link_index(bump.robot_link)
-        near = p.getClosestPoints(self.avatar.body_id, self.robot.body_id, 2.0, linkIndexB=link,
-                                  physicsClientId=self.robot.client)
-        gap = max(0.0, min((x[8] for x in near), default=2.0))
+        gap = self._gap_to_robot(self.robot.link_index(bump.robot_link))
         self._coupling.reach_misses.append(ReachMiss(t, "bump", bump.part, bump.robot_link, gap))
         warnings.warn(f"t={t:.2f} s: bump({bump.part!r}, {bump.robot_link!r}) pressed the robot (peak "
-                      f"{self._start.bump.peak_force_n:.0f} N) but no pad of {bump.robot_link!r} felt it ({100 * gap:.0f} "
-                      "cm away): another link was in the way; stand elsewhere")
+                      f"{self._start.bump.peak_force_n:.0f} N) but no pad of {bump.robot_link!r} felt it "
+                      f"({100 * gap:.0f} cm away): another link was in the way; stand elsewhere")
+
+    def _gap_to_robot(self, link: int | None = None) -> float:
+        """How far the body is from the robot (or from its ``link``), m; 2 m or more reads 2."""
+        where = {} if link is None else {"linkIndexB": link}
+        near = p.getClosestPoints(self.avatar.body_id, self.robot.body_id, 2.0, physicsClientId=self.robot.client,
+                                  **where)
+        return max(0.0, min((x[8] for x in near), default=2.0))
 
     def _lean_in(self, bump: Bump, dt: float) -> np.ndarray:
         """Next pelvis target of a bump, pressing with about ``force_n``.

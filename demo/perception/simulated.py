@@ -118,7 +118,10 @@ class Perception:
         return Reading("camera", self._camera_seq, t, SceneCapture(
             frame, avatar.keypoints_world(), avatar.head_centre(), avatar.gaze_direction()))
 
-    def perceive(self, frame=None) -> PerceptionFrame:
+    def perceive(self, frame=None, sensor_positions=None) -> PerceptionFrame:
+        """This instant's camera frame through the pose and gaze estimators; ``sensor_positions``
+        (the pads', this step's; read from the skin when not given) rule out a skeleton far from
+        the robot as the user."""
         t = self.world.t
         if not self.config.camera:
             return PerceptionFrame(t, [], NAN2.copy(), NAN2.copy(), self.poi_pixels(), None, refused=NO_CAMERA)
@@ -143,9 +146,11 @@ class Perception:
             head_px, gaze_px = gaze.value.head_px, gaze.value.gaze_px
         else:
             head_px, gaze_px = NAN2.copy(), NAN2.copy()
+        if sensor_positions is None:
+            sensor_positions = self.world.skin.sensor_positions()
         return PerceptionFrame(t, skeletons, head_px, gaze_px, self.poi_pixels(), truth, scene.frame,
-                               user=select_user(skeletons, sensor_positions=self.world.skin.sensor_positions()), camera_seq=delivered.seq,
-                               capture_t=delivered.capture_t)
+                               user=select_user(skeletons, sensor_positions=sensor_positions),
+                               camera_seq=delivered.seq, capture_t=delivered.capture_t)
 
     def read_pads(self) -> Reading | None:
         """The pads' held values through the pad chain (None: the reading was lost)."""
@@ -171,11 +176,11 @@ class Perception:
     def observe(self, frame=None) -> tuple[Observation, PerceptionFrame]:
         """This instant's pipeline observation (and what perception saw to make it; its
         ``user`` is the skeleton the observation's hands come from)."""
-        seen = self.perceive(frame)
-        skin = self.world.skin
+        positions = self.world.skin.sensor_positions()  # once a frame: perception and the pipeline
+        seen = self.perceive(frame, positions)
         touch = self.touch_values()
         camera = self.world.camera.config
-        observation = observation_for_user(seen.t, touch, skin.sensor_positions(), seen.user,
+        observation = observation_for_user(seen.t, touch, positions, seen.user,
                                            seen.head_px, seen.gaze_px, seen.poi_px,
                                            image_size_px=(camera.width_px, camera.height_px))
         return observation, seen

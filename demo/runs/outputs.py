@@ -113,7 +113,7 @@ def model_source(train_data: str | None, model_file: str | None) -> dict:
 def write_run_json(out_dir: Path, **fields) -> Path:
     """``run.json``: the command line, the package versions and what the caller adds (scenario,
     seed, cases, model, faults)."""
-    from demo.dataset.generation import software_versions
+    from demo.dataset.provenance import software_versions
 
     doc = {"command": " ".join(["phri-demo", *sys.argv[1:]]) if sys.argv else "phri-demo",
            "written": time.strftime("%Y-%m-%dT%H:%M:%S%z"), **fields, "versions": software_versions()}

@@ -110,17 +110,18 @@ def read_details(path: Path) -> dict[Key, dict]:
     return details
 
 
-def write_in_order(out: Path) -> None:
+def write_in_order(out: Path) -> dict[Key, dict]:
     """Both files again, in key order, one line per key (the last written wins), each replaced at
-    once: what a finished sweep leaves, whatever order its pairs finished in."""
+    once: what a finished sweep leaves, whatever order its pairs finished in. Returns the rows."""
     csv_path, details_path = out / CSV_NAME, out / DETAILS_NAME
     if not csv_path.is_file():
-        return
+        return {}
     rows, details = read_rows(csv_path, notes=False), read_details(details_path)
     keys = sorted(rows)
     _replace(csv_path, lambda f: csv.writer(f).writerows([HEADER] + [format_row(rows[k]) for k in keys]))
     _replace(details_path, lambda f: f.writelines(json.dumps(details[k], sort_keys=True, allow_nan=False) + "\n"
                                                   for k in keys if k in details))
+    return rows
 
 
 def _replace(path: Path, write) -> None:

@@ -107,7 +107,7 @@ def run_sweep(config: SweepConfig, out: Path, progress: bool = True) -> SweepOut
         except KeyboardInterrupt:
             interrupted = True
     wall = time.perf_counter() - start
-    write_in_order(out)
+    rows = write_in_order(out)
     previous = _previous_summary(out)
     # over every run that filled this folder: the pairs (two cases each) and the time they took,
     # so a resume that ran half a pair in a second does not read as 48 pairs a minute
@@ -119,7 +119,7 @@ def run_sweep(config: SweepConfig, out: Path, progress: bool = True) -> SweepOut
            "crashed_pairs": len(crashed), "wall_s": round(wall, 3), "cases_run_total": cases_total,
            "wall_s_total": round(wall_total, 3), "backend": config.backend, "jobs": config.jobs,
            "interrupted": interrupted}
-    outside = _rows_not_asked(out, config, episodes)
+    outside = _rows_not_asked(rows, config, episodes)
     if outside:
         run["rows_not_in_summary"] = outside
         print(f"note: {out / CSV_NAME} also holds {outside} rows of episodes or faults not asked for this time; "
@@ -179,11 +179,10 @@ def _count(value) -> float:
     return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) and value > 0 else 0.0
 
 
-def _rows_not_asked(out: Path, config: SweepConfig, episodes) -> int:
+def _rows_not_asked(rows: dict, config: SweepConfig, episodes) -> int:
     """Rows of sweep.csv outside the episodes and faults of this call (a resume with fewer)."""
     asked_faults = {c.spec for c in config.faults}
     asked_episodes = {e.index for e in episodes}
-    rows = read_rows(out / CSV_NAME, notes=False)
     return sum(1 for r in rows.values() if r["episode"] not in asked_episodes or r["fault"] not in asked_faults)
 
 
