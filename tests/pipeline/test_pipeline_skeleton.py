@@ -132,3 +132,28 @@ def test_the_reach_check_leaves_bad_sensor_input_to_the_observation_to_name():
     # pads at positions the Observation reads as unknown rule nothing out, as no pads do
     assert select_user([user], sensor_positions=np.full((2, 3), 1e7)) is user
     assert select_user([user], sensor_positions=np.zeros((0, 3))) is user
+
+
+class _AlwaysIntentional:
+    def predict(self, X):
+        return np.ones(len(X), dtype=int)
+
+
+def test_a_touch_seen_only_by_a_skeleton_far_off_never_yields():
+    # The user's detection drops while the pad reads a touch and a false skeleton lies 3.5 m away:
+    # with a classifier that always says intentional, the frames are still refused (no user,
+    # no hand) and the smoothed output stays unintentional; the real user makes them intentional.
+    from pipeline.runtime import IntentionRecognizer
+
+    sensors = np.array([[0.85, -0.6, 0.87], [0.6, 0.3, 0.9]])   # pad 0 under the user's right wrist
+    pois = {"tool_tip": (200.0, 100.0), "screen": (100.0, 300.0), "workpiece": (0.0, 100.0)}
+    look = dict(head_px=(100.0, 100.0), gaze_px=(200.0, 100.0), poi_px=pois)
+    touch = np.array([1.0, 0.0])
+    far = IntentionRecognizer(_AlwaysIntentional())
+    for k in range(12):
+        estimate = far.update(build_observation(0.25 * k, touch, sensors, [skeleton(offset=(3.5, -1.1, 0.0))], **look))
+        assert not estimate.valid and not estimate.intentional and "hand distance" in estimate.problem
+    near = IntentionRecognizer(_AlwaysIntentional())
+    for k in range(12):
+        estimate = near.update(build_observation(0.25 * k, touch, sensors, [skeleton()], **look))
+    assert estimate.valid and estimate.intentional
